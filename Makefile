@@ -1,0 +1,43 @@
+# Two commands on a fresh machine: `make book` and `make test`.
+# Both create .venv/ (if missing) with the toolchain pinned in pyproject.toml [book].
+
+PYTHON ?= $(shell command -v python3.11 || command -v python3)
+VENV   := .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed-stamp
+NOTEBOOKS := $(wildcard book/*.ipynb)
+
+.PHONY: book test unit nbval strip clean venv bench
+
+venv: $(STAMP)
+
+$(STAMP): pyproject.toml
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e '.[book]'
+	touch $(STAMP)
+
+# Execute every chapter and build the HTML book; Sphinx warnings are errors.
+book: $(STAMP)
+	$(BIN)/jupyter-book build . -W -n --keep-going
+	@echo "book: $(CURDIR)/_build/html/index.html"
+
+# Unit tests, then every chapter executed by nbval (asserts inside the cells are the checks).
+test: unit nbval
+
+unit: $(STAMP)
+	$(BIN)/python -m pytest tests/
+
+nbval: $(STAMP)
+	$(BIN)/python -m pytest --nbval-lax --nbval-current-env $(NOTEBOOKS)
+
+# Remove outputs and execution counts from every chapter before committing.
+strip: $(STAMP)
+	$(BIN)/nbstripout --keep-id $(NOTEBOOKS)
+
+clean:
+	rm -rf _build .pytest_cache
+
+# Timing figures (printed, never asserted).
+bench: $(STAMP)
+	$(BIN)/python benchmarks/time_chapters.py

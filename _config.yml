@@ -1,0 +1,47 @@
+# Jupyter Book 1 configuration: built from the repository root by `make book`.
+title: "Adaptive servo: LMS notch tuning and FXLMS compensation, reproduced"
+author: adaptive-servo-book developers
+copyright: "2026"
+
+only_build_toc_files: true
+exclude_patterns:
+  - .venv
+  - _build
+  - .pytest_cache
+  - "**/.ipynb_checkpoints"
+  - src
+  - tests
+  - benchmarks
+  - README.md
+
+execute:
+  execute_notebooks: force
+  timeout: 120
+  allow_errors: false
+  stderr_output: show
+
+bibtex_bibfiles:
+  - book/references.bib
+
+repository:
+  url: https://github.com/adaptive-servo-book/adaptive-servo-book
+  path_to_book: .
+  branch: main
+
+html:
+  use_repository_button: true
+  use_issues_button: true
+  use_edit_page_button: false
+
+parse:
+  myst_enable_extensions:
+    - dollarmath
+    - amsmath
+    - colon_fence
+    - deflist
+
+sphinx:
+  config:
+    nb_execution_raise_on_error: true
+    bibtex_reference_style: author_year
+    html_show_copyright: true

@@ -1,0 +1,333 @@
+"""The disk-drive track-following loop of Kang & Kim (2003), Part II of the paper.
+
+Signal convention (Fig. 1): the controller C(z) reads the position error signal
+PES = r - y with r = 0 and commands the VCM current u; the notches N(z) sit between
+controller and actuator; the actuator P(z) is the ZOH-sampled model (5) with the
+computation delay Td of (2).  The loop gain is L(z) = C(z) N(z) P(z), so the
+sensitivity is S = 1/(1 + L) and the phase margin is the angle of -L at crossover.
+
+Units: time in s, frequency in Hz at the interface, Ka in (position unit)/s^2/A.  The
+position unit is whatever the PES is measured in; the gains (62) fix it implicitly
+(the servo chapter shows that a loop with crossover near 1.2 kHz results from them).
+"""
+
+import numpy as np
+import control
+import scipy.linalg
+from scipy.optimize import brentq
+
+from . import paper
+from ._checks import below_nyquist, finite, in_range, positive
+
+DEFAULT_MODES = ((paper.MODE1_HZ_ESTIMATED, 0.03), (paper.MODE2_HZ_ESTIMATED, 0.03))
+"""Resonance modes ((f_hz, damping), ...) used when none are given.
+
+The frequencies are the paper's estimates (7.4 kHz, 10.05 kHz, section IV); the
+damping 0.03 is this book's choice: the paper prints none.  The servo chapter shows how
+crossover and margins move with it.
+"""
+
+
+# --- continuous models -----------------------------------------------------------------
+
+def _check_modes(modes, Ts=None):
+    checked = []
+    for i, mode in enumerate(modes):
+        try:
+            f_hz, damping = mode
+        except (TypeError, ValueError):
+            raise ValueError(f"modes[{i}] must be a (frequency_hz, damping) pair, "
+                             f"got {mode!r}") from None
+        if Ts is None:
+            f_hz = positive(f"modes[{i}] frequency_hz", f_hz)
+        else:
+            f_hz = below_nyquist(f"modes[{i}] frequency_hz", f_hz, Ts)
+        damping = positive(f"modes[{i}] damping", damping)
+        checked.append((f_hz, damping))
+    return tuple(checked)
+
+
+def actuator(modes=DEFAULT_MODES, Ka=paper.KA):
+    """Continuous actuator model, eq. (5): Ka/s^2 times one low-pass mode per pair.
+
+    P(s) = Ka/s^2 * prod_i w_i^2/(s^2 + 2 xi_i w_i s + w_i^2), w_i = 2 pi f_i.
+    With ``modes=()`` this is the rigid body (1).  States: the modes' (output, rate)
+    pairs, then position x and velocity v; input the current u [A]; output x.
+    """
+    Ka = positive("Ka", Ka)
+    modes = _check_modes(modes)
+    sys = control.ss([[0.0, 1.0], [0.0, 0.0]], [[0.0], [Ka]], [[1.0, 0.0]], [[0.0]])
+    for f_hz, damping in modes:
+        w = 2 * np.pi * f_hz
+        mode = control.ss([[0.0, 1.0], [-w * w, -2 * damping * w]], [[0.0], [w * w]],
+                          [[1.0, 0.0]], [[0.0]])
+        sys = control.series(mode, sys)
+    return sys
+
+
+def rigid_body_with_bias(Ka=paper.KA):
+    """Continuous model behind the estimator: x'' = Ka (u + w), w constant, eq. (1).
+
+    States (x, v, w), input u, output x.
+    """
+    Ka = positive("Ka", Ka)
+    A = [[0.0, 1.0, 0.0], [0.0, 0.0, Ka], [0.0, 0.0, 0.0]]
+    return control.ss(A, [[0.0], [Ka], [0.0]], [[1.0, 0.0, 0.0]], [[0.0]])
+
+
+# --- discretisation with a computation delay --------------------------------------------
+
+def _zoh_pair(A, B, tau):
+    """(e^{A tau}, int_0^tau e^{A s} ds B) from one matrix exponential (Van Loan)."""
+    n, m = B.shape
+    M = np.zeros((n + m, n + m))
+    M[:n, :n] = A * tau
+    M[:n, n:] = B * tau
+    E = scipy.linalg.expm(M)
+    return E[:n, :n], E[:n, n:]
+
+
+def delay_matrices(sys, Ts, Td):
+    """(Phi, Gamma0, Gamma1) of the ZOH model with input delay, eq. (2) generalised.
+
+    x_{k+1} = Phi x_k + Gamma0 u_k + Gamma1 u_{k-1} with
+    Phi = e^{A Ts}, Gamma0 = int_0^{Ts-Td} e^{A s} ds B,
+    Gamma1 = e^{A (Ts-Td)} int_0^{Td} e^{A s} ds B.
+    """
+    Ts = positive("Ts", Ts)
+    Td = in_range("Td", Td, 0.0, Ts, high_open=True)
+    if not control.isctime(sys, strict=True):
+        raise ValueError(f"sys must be a continuous-time system, got dt={sys.dt!r}")
+    A, B = np.asarray(sys.A, float), np.asarray(sys.B, float)
+    Phi, _ = _zoh_pair(A, B, Ts)
+    Phi_rest, Gamma0 = _zoh_pair(A, B, Ts - Td)
+    _, Gamma_delay = _zoh_pair(A, B, Td)
+    return Phi, Gamma0, Phi_rest @ Gamma_delay
+
+
+def discretize_with_delay(sys, Ts, Td):
+    """ZOH discretisation of a continuous system whose input is delayed by 0 <= Td < Ts.
+
+    Eq. (2) of Kang & Kim for a general state-space system.  For Td > 0 the state is
+    augmented with the previous input, [x_k; u_{k-1}]; for Td = 0 the result is the
+    plain zero-order-hold model (identical to ``control.c2d(sys, Ts, 'zoh')``).
+    Returns a ``control.StateSpace`` with ``dt=Ts``.
+    """
+    sys = control.ss(sys)
+    Phi, Gamma0, Gamma1 = delay_matrices(sys, Ts, Td)
+    C, D = np.asarray(sys.C, float), np.asarray(sys.D, float)
+    if Td == 0:
+        return control.ss(Phi, Gamma0, C, D, Ts)
+    n, m = Gamma0.shape
+    Ad = np.block([[Phi, Gamma1], [np.zeros((m, n)), np.zeros((m, m))]])
+    Bd = np.vstack([Gamma0, np.eye(m)])
+    # y(k Ts) sees the input applied over the last Td of the previous interval.
+    Cd = np.hstack([C, D])
+    return control.ss(Ad, Bd, Cd, np.zeros_like(D), Ts)
+
+
+def printed_eq2(Ka=paper.KA, Ts=paper.TS, Td=paper.TD):
+    """(Phi, Gamma0, Gamma1) exactly as printed in eq. (2), for comparison only.
+
+    The printed first entry of Gamma1 is Ka (2Ts - Td) Td; the derivation gives half
+    of it (the servo chapter shows why).  The package never uses this form.
+    """
+    Ka, Ts = positive("Ka", Ka), positive("Ts", Ts)
+    Td = in_range("Td", Td, 0.0, Ts, high_open=True)
+    Phi = np.array([[1.0, Ts, Ka * Ts**2 / 2], [0.0, 1.0, Ka * Ts], [0.0, 0.0, 1.0]])
+    Gamma0 = np.array([[Ka * (Ts - Td) ** 2 / 2], [Ka * (Ts - Td)], [0.0]])
+    Gamma1 = np.array([[Ka * (2 * Ts - Td) * Td], [Ka * Td], [0.0]])
+    return Phi, Gamma0, Gamma1
+
+
+def plant(modes=DEFAULT_MODES, Ka=paper.KA, Ts=paper.TS, Td=paper.TD):
+    """Sampled actuator P(z): model (5) through ZOH with computation delay Td, eq. (2)."""
+    Ts = positive("Ts", Ts)
+    _check_modes(modes, Ts)
+    return discretize_with_delay(actuator(modes, Ka), Ts, Td)
+
+
+# --- controller: current estimator (3) + state feedback (4) ------------------------------
+
+def controller(estimator_gains=paper.ESTIMATOR_GAINS, feedback_gains=paper.FEEDBACK_GAINS,
+               Ka=paper.KA, Ts=paper.TS, Td=paper.TD):
+    """Controller C(z) from PES to current u: estimator (3a)/(3b) and feedback (4).
+
+    The estimator model is the rigid body with bias (1) discretised by (2).  With
+    measurement y_k = -PES_k:
+
+        xhat_k = xbar_k + l (y_k - xbar_k[0])                     (3a)
+        u_k    = -Kx xhat_k - Kv vhat_k - what_k                  (4)
+        xbar_{k+1} = Phi xhat_k + Gamma0 u_k + Gamma1 u_{k-1}      (3b)
+
+    Controller state (xbar_k, u_{k-1}).  Returns a ``control.StateSpace`` (dt=Ts)
+    with u = C(z) PES.
+    """
+    gains_l = np.array([finite(f"estimator_gains[{i}]", g)
+                        for i, g in enumerate(estimator_gains)], float)
+    if gains_l.shape != (3,):
+        raise ValueError(f"estimator_gains must hold 3 values (l1, l2, l3), "
+                         f"got {len(gains_l)}")
+    kx, kv = (finite(f"feedback_gains[{i}]", g) for i, g in enumerate(feedback_gains))
+    Phi, Gamma0, Gamma1 = delay_matrices(rigid_body_with_bias(Ka), Ts, Td)
+    H = np.array([[1.0, 0.0, 0.0]])
+    K = np.array([[kx, kv, 1.0]])
+    Lg = gains_l.reshape(3, 1)
+    update = np.eye(3) - Lg @ H            # xhat = update @ xbar + Lg y
+    # u_k = -K update xbar_k - K Lg y_k
+    Cu, Du = -K @ update, -K @ Lg
+    A11 = Phi @ update + Gamma0 @ Cu
+    B1 = Phi @ Lg + Gamma0 @ Du
+    Ac = np.block([[A11, Gamma1], [Cu, np.zeros((1, 1))]])
+    By = np.vstack([B1, Du])
+    Cc = np.hstack([Cu, np.zeros((1, 1))])
+    # input is PES = -y
+    return control.ss(Ac, -By, Cc, -Du, Ts)
+
+
+def estimator_poles(estimator_gains=paper.ESTIMATOR_GAINS, Ka=paper.KA, Ts=paper.TS):
+    """Eigenvalues of the current estimator's error dynamics, Phi - l H Phi (3)."""
+    Lg = np.asarray(estimator_gains, float).reshape(3, 1)
+    Phi, _, _ = delay_matrices(rigid_body_with_bias(Ka), Ts, 0.0)
+    H = np.array([[1.0, 0.0, 0.0]])
+    return np.linalg.eigvals(Phi - Lg @ H @ Phi)
+
+
+def regulator_poles(feedback_gains=paper.FEEDBACK_GAINS, Ka=paper.KA, Ts=paper.TS,
+                    Td=paper.TD):
+    """Eigenvalues of the delayed rigid body (x, v, u_{k-1}) under u = -Kx x - Kv v."""
+    kx, kv = feedback_gains
+    Phi, Gamma0, Gamma1 = delay_matrices(actuator((), Ka), Ts, Td)
+    K = np.array([[kx, kv]])
+    A = np.block([[Phi - Gamma0 @ K, Gamma1], [-K, np.zeros((1, 1))]])
+    return np.linalg.eigvals(A)
+
+
+# --- loops --------------------------------------------------------------------------
+
+def _notch_system(b, a, Ts):
+    b = np.atleast_1d(np.asarray(b, float))
+    a = np.atleast_1d(np.asarray(a, float))
+    n = max(len(b), len(a))
+    # (b, a) are in powers of z^-1; padding both to one length turns them into
+    # polynomials in z with the same ratio.
+    b = np.pad(b, (0, n - len(b)))
+    a = np.pad(a, (0, n - len(a)))
+    return control.ss(control.tf(b, a, Ts))
+
+
+def open_loop(modes=DEFAULT_MODES, notches=(), *, Ka=paper.KA, Ts=paper.TS, Td=paper.TD,
+              estimator_gains=paper.ESTIMATOR_GAINS, feedback_gains=paper.FEEDBACK_GAINS):
+    """Loop gain L(z) = C(z) N(z) P(z), discrete with dt=Ts; S = 1/(1 + L).
+
+    ``modes``: sequence of (frequency_hz, damping) for model (5); ``notches``: sequence
+    of (b, a) in powers of z^-1 placed between controller and actuator.
+    """
+    P = plant(modes, Ka, Ts, Td)
+    C = controller(estimator_gains, feedback_gains, Ka, Ts, Td)
+    loop = C
+    for b, a in notches:
+        loop = control.series(loop, _notch_system(b, a, Ts))
+    return control.series(loop, P)
+
+
+def excitation_to_pes(modes=DEFAULT_MODES, notches=(), *, Ka=paper.KA, Ts=paper.TS,
+                      Td=paper.TD, estimator_gains=paper.ESTIMATOR_GAINS,
+                      feedback_gains=paper.FEEDBACK_GAINS):
+    """Closed loop from an excitation added to the actuator current to the PES.
+
+    The excitation enters after the notches (Fig. 3): PES = -P/(1 + C N P) * ext.
+    """
+    P = plant(modes, Ka, Ts, Td)
+    CN = controller(estimator_gains, feedback_gains, Ka, Ts, Td)
+    for b, a in notches:
+        CN = control.series(CN, _notch_system(b, a, Ts))
+    return -control.feedback(P, CN, sign=-1)
+
+
+# --- frequency response and margins --------------------------------------------------
+
+def frequency_response(sys, f_hz):
+    """Complex response of a discrete SISO system at f_hz: C (zI - A)^-1 B + D, z = e^{j w Ts}."""
+    f = np.atleast_1d(np.asarray(f_hz, float))
+    Ts = sys.dt
+    if not Ts or Ts is True:
+        raise ValueError(f"sys must be discrete with a numeric dt, got dt={Ts!r}")
+    A, B, C, D = (np.asarray(m, complex) for m in (sys.A, sys.B, sys.C, sys.D))
+    z = np.exp(2j * np.pi * f * Ts)
+    n = A.shape[0]
+    eye = np.eye(n)
+    X = np.linalg.solve(z[:, None, None] * eye - A, np.broadcast_to(B, (len(f), n, 1)))
+    resp = (C @ X)[:, 0, 0] + D[0, 0]
+    return resp if np.ndim(f_hz) else resp[0]
+
+
+def _f_grid(Ts, n=4000, f_min_hz=10.0):
+    return np.geomspace(f_min_hz, 0.5 / Ts * (1 - 1e-6), n)
+
+
+def crossover_hz(loop, f_min_hz=10.0):
+    """Lowest gain-crossover frequency of L: first f where |L| falls through 1."""
+    f = _f_grid(loop.dt, f_min_hz=f_min_hz)
+    g = np.log(np.abs(frequency_response(loop, f)))
+    idx = np.nonzero((g[:-1] > 0) & (g[1:] <= 0))[0]
+    if idx.size == 0:
+        raise ValueError("the loop gain never crosses 0 dB between "
+                         f"{f_min_hz:g} Hz and Nyquist")
+    i = idx[0]
+    return brentq(lambda x: np.log(np.abs(frequency_response(loop, x))), f[i], f[i + 1],
+                  xtol=1e-9)
+
+
+def phase_margin_deg(loop, f_min_hz=10.0):
+    """Phase margin: angle of -L at the (lowest) gain crossover, in degrees."""
+    fc = crossover_hz(loop, f_min_hz)
+    return float(np.degrees(np.angle(-frequency_response(loop, fc))))
+
+
+def phase_crossovers_hz(loop, f_min_hz=10.0):
+    """Frequencies where the angle of L passes through -180 deg (L real and negative)."""
+    f = _f_grid(loop.dt, f_min_hz=f_min_hz)
+    Lf = frequency_response(loop, f)
+    # -L crosses the positive real axis where Im(-L) changes sign with Re(-L) > 0.
+    im = np.imag(-Lf)
+    out = []
+    for i in np.nonzero(np.sign(im[:-1]) != np.sign(im[1:]))[0]:
+        x = brentq(lambda s: np.imag(-frequency_response(loop, s)), f[i], f[i + 1],
+                   xtol=1e-9)
+        if np.real(-frequency_response(loop, x)) > 0:
+            out.append(x)
+    return np.array(out)
+
+
+def gain_margin_db(loop, f_min_hz=10.0):
+    """Gain margin above crossover: smallest -20 log10 |L| over the phase crossovers
+    above the gain-crossover frequency [dB] (inf if there are none).
+
+    The loop of (3)/(4) also crosses -180 deg below crossover (integral action of the
+    bias estimate); that lower, gain-reduction margin is not what this function returns.
+    """
+    fc = crossover_hz(loop, f_min_hz)
+    fp = phase_crossovers_hz(loop, f_min_hz)
+    fp = fp[fp > fc]
+    if fp.size == 0:
+        return np.inf
+    return float(np.min(-20 * np.log10(np.abs(frequency_response(loop, fp)))))
+
+
+def peak_gain_db(loop, f_lo_hz, f_hi_hz, n=2000):
+    """(peak |L| in dB, frequency in Hz) of the loop gain over [f_lo_hz, f_hi_hz]."""
+    f = np.linspace(f_lo_hz, f_hi_hz, n)
+    g = 20 * np.log10(np.abs(frequency_response(loop, f)))
+    i = int(np.argmax(g))
+    return float(g[i]), float(f[i])
+
+
+def is_stable(sys):
+    """True when every pole of the discrete system lies strictly inside the unit circle."""
+    return bool(np.all(np.abs(np.linalg.eigvals(np.asarray(sys.A, float))) < 1.0))
+
+
+def closed_loop_stable(loop):
+    """Stability of the unity feedback loop 1/(1 + L)."""
+    return is_stable(control.feedback(loop, 1, sign=-1))

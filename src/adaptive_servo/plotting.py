@@ -1,0 +1,70 @@
+"""The few figure helpers every chapter shares, so all figures look alike.
+
+Only presentation lives here; every number drawn is computed by the other modules.
+"""
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+STYLE = {
+    "figure.figsize": (7.0, 4.6),
+    "figure.dpi": 100,
+    "axes.grid": True,
+    "grid.alpha": 0.35,
+    "axes.spines.top": False,
+    "axes.spines.right": False,
+    "font.size": 10,
+    "legend.fontsize": 9,
+    "lines.linewidth": 1.4,
+}
+
+
+def use_book_style():
+    """Apply the book's matplotlib style (call once at the top of a chapter)."""
+    plt.rcParams.update(STYLE)
+
+
+def bode_axes(title=None):
+    """A (gain, phase) pair of axes sharing a frequency axis in Hz."""
+    fig, (ax_gain, ax_phase) = plt.subplots(2, 1, sharex=True, figsize=(7.0, 5.6))
+    ax_gain.set_ylabel("gain [dB]")
+    ax_phase.set_ylabel("phase [deg]")
+    ax_phase.set_xlabel("frequency [Hz]")
+    if title:
+        ax_gain.set_title(title)
+    return fig, (ax_gain, ax_phase)
+
+
+def bode(f_hz, response, axes=None, *, label=None, phase_shift_deg=0.0, log_x=True,
+         title=None, **line_kw):
+    """Draw gain [dB] and phase [deg] of a complex response on a shared Hz axis.
+
+    ``phase_shift_deg`` adds a constant to the phase (Fig. 6 of Kang & Kim shifts the
+    open-loop phase by +180 deg so the phase margin reads off directly).
+    """
+    if axes is None:
+        fig, axes = bode_axes(title)
+    else:
+        fig = axes[0].figure
+    ax_gain, ax_phase = axes
+    response = np.asarray(response)
+    gain_db = 20 * np.log10(np.abs(response))
+    phase = np.degrees(np.angle(response * np.exp(1j * np.radians(phase_shift_deg))))
+    plot = "semilogx" if log_x else "plot"
+    getattr(ax_gain, plot)(f_hz, gain_db, label=label, **line_kw)
+    getattr(ax_phase, plot)(f_hz, phase, label=label, **line_kw)
+    ax_phase.set_ylim(-180, 180)
+    ax_phase.set_yticks(np.arange(-180, 181, 60))
+    if label:
+        ax_gain.legend(loc="best")
+    return fig, axes
+
+
+def mark_frequency(axes, f_hz, label, **line_kw):
+    """A vertical line at f_hz on every axis of a Bode pair, labelled in the gain legend."""
+    kw = {"color": "0.4", "ls": "--", "lw": 0.9} | line_kw
+    axes = np.atleast_1d(axes)
+    axes[0].axvline(f_hz, label=label, **kw)
+    for ax in axes[1:]:
+        ax.axvline(f_hz, **kw)
+    axes[0].legend(loc="best")

@@ -1,0 +1,67 @@
+""""Paper versus this book" comparisons: one row per printed number, asserted.
+
+Each chapter builds a list of :class:`Comparison` rows, shows them with
+:func:`markdown` and calls :func:`assert_all`, so nbval fails the moment a
+reproduction drifts outside its stated tolerance.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """A printed value, the book's value, and the tolerance that decides the verdict.
+
+    ``tol`` is absolute in the unit of the quantity unless ``relative`` is true, in
+    which case it is a fraction of the printed value.  ``why`` says where the
+    tolerance comes from (rounding of the print, unknown damping, ...).
+    """
+
+    quantity: str
+    source: str
+    printed: float
+    ours: float
+    tol: float
+    unit: str = ""
+    relative: bool = False
+    why: str = ""
+
+    @property
+    def difference(self):
+        return self.ours - self.printed
+
+    @property
+    def ok(self):
+        limit = self.tol * abs(self.printed) if self.relative else self.tol
+        return bool(np.isfinite(self.ours) and abs(self.difference) <= limit)
+
+    @property
+    def tolerance_text(self):
+        return f"±{100 * self.tol:g} %" if self.relative else f"±{self.tol:g} {self.unit}".strip()
+
+
+def _fmt(x):
+    return f"{x:.4g}" if abs(x) >= 1e-3 or x == 0 else f"{x:.3e}"
+
+
+def markdown(rows):
+    """The comparison rows as a Markdown table (quantity, source, paper, book, ...)."""
+    head = ("| quantity | source | paper | this book | difference | tolerance | verdict |\n"
+            "|---|---|---|---|---|---|---|\n")
+    body = "".join(
+        f"| {r.quantity} | {r.source} | {_fmt(r.printed)} {r.unit} | {_fmt(r.ours)} {r.unit} "
+        f"| {_fmt(r.difference)} | {r.tolerance_text} | {'agrees' if r.ok else 'DIFFERS'} |\n"
+        for r in rows)
+    return head + body
+
+
+def assert_all(rows):
+    """Raise AssertionError naming every row outside its tolerance."""
+    bad = [r for r in rows if not r.ok]
+    if bad:
+        lines = "; ".join(f"{r.quantity}: paper {r.printed}, book {r.ours} "
+                          f"(tolerance {r.tolerance_text})" for r in bad)
+        raise AssertionError(f"{len(bad)} reproduction(s) out of tolerance: {lines}")
+    return True
