@@ -41,6 +41,8 @@ parse:
     - deflist
 
 sphinx:
+  extra_extensions:
+    - sphinx_exercise
   config:
     nb_execution_raise_on_error: true
     bibtex_reference_style: author_year

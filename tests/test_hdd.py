@@ -212,3 +212,11 @@ def test_open_loop_rejects_bad_modes(modes, fragment):
 def test_discretize_rejects_discrete_input():
     with pytest.raises(ValueError, match="continuous-time"):
         hdd.discretize_with_delay(hdd.plant(), TS, TD)
+
+
+def test_printed_estimator_model_changes_loop_and_bad_name_raises():
+    L_printed = control.series(hdd.controller(estimator_model="printed"), hdd.plant())
+    L_derived = hdd.open_loop()
+    assert hdd.crossover_hz(L_printed) > hdd.crossover_hz(L_derived) + 50
+    with pytest.raises(ValueError, match="estimator_model must be 'derived' or 'printed'"):
+        hdd.controller(estimator_model="paper")

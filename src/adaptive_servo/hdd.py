@@ -150,7 +150,7 @@ def plant(modes=DEFAULT_MODES, Ka=paper.KA, Ts=paper.TS, Td=paper.TD):
 # --- controller: current estimator (3) + state feedback (4) ------------------------------
 
 def controller(estimator_gains=paper.ESTIMATOR_GAINS, feedback_gains=paper.FEEDBACK_GAINS,
-               Ka=paper.KA, Ts=paper.TS, Td=paper.TD):
+               Ka=paper.KA, Ts=paper.TS, Td=paper.TD, estimator_model="derived"):
     """Controller C(z) from PES to current u: estimator (3a)/(3b) and feedback (4).
 
     The estimator model is the rigid body with bias (1) discretised by (2).  With
@@ -161,7 +161,8 @@ def controller(estimator_gains=paper.ESTIMATOR_GAINS, feedback_gains=paper.FEEDB
         xbar_{k+1} = Phi xhat_k + Gamma0 u_k + Gamma1 u_{k-1}      (3b)
 
     Controller state (xbar_k, u_{k-1}).  Returns a ``control.StateSpace`` (dt=Ts)
-    with u = C(z) PES.
+    with u = C(z) PES.  ``estimator_model="printed"`` builds the estimator from the
+    matrices as printed in (2) (see :func:`printed_eq2`) instead of the derived ones.
     """
     gains_l = np.array([finite(f"estimator_gains[{i}]", g)
                         for i, g in enumerate(estimator_gains)], float)
@@ -169,7 +170,12 @@ def controller(estimator_gains=paper.ESTIMATOR_GAINS, feedback_gains=paper.FEEDB
         raise ValueError(f"estimator_gains must hold 3 values (l1, l2, l3), "
                          f"got {len(gains_l)}")
     kx, kv = (finite(f"feedback_gains[{i}]", g) for i, g in enumerate(feedback_gains))
-    Phi, Gamma0, Gamma1 = delay_matrices(rigid_body_with_bias(Ka), Ts, Td)
+    if estimator_model == "derived":
+        Phi, Gamma0, Gamma1 = delay_matrices(rigid_body_with_bias(Ka), Ts, Td)
+    elif estimator_model == "printed":
+        Phi, Gamma0, Gamma1 = printed_eq2(Ka, Ts, Td)
+    else:
+        raise ValueError(f"estimator_model must be 'derived' or 'printed', got {estimator_model!r}")
     H = np.array([[1.0, 0.0, 0.0]])
     K = np.array([[kx, kv, 1.0]])
     Lg = gains_l.reshape(3, 1)
