@@ -1,0 +1,206 @@
+"""Resonance-frequency estimation of Kang & Kim (2003), eqs. (10)-(31).
+
+The estimator excites the servo loop with a multi-tone signal (10), band-passes the
+PES (12), and tunes the zero of the 2-tap FIR filter y_k = x_k - 2 lambda x_{k-1} + x_{k-2}
+(13) by LMS (31) until lambda settles at lambda* = R(1)/R(0) (21) ~ cos(w_r Ts) (22).
+
+The LMS recursion runs in one compiled kernel (numba) shared by the single-run and the
+batched path; a batch is axis 0 of the input.
+"""
+
+import warnings
+
+import numpy as np
+from numba import njit
+
+from ._checks import below_nyquist, finite, finite_array, in_range, positive
+
+
+class StepSizeWarning(UserWarning):
+    """A step size outside the range where Theorem 1 (38) guarantees convergence."""
+
+
+# --- excitation and filters ---------------------------------------------------------
+
+def excitation(tones_hz, Ts, n, amplitude=1.0, phases=None):
+    """Multi-tone excitation, eq. (10): sum_i amplitude cos(2 pi f_i Ts k + phase_i).
+
+    ``tones_hz`` below Nyquist, ``n`` samples, ``phases`` in rad (default zero, as in
+    (63)/(66)).  Returns an array of shape (n,).
+    """
+    Ts = positive("Ts", Ts)
+    tones = np.atleast_1d(finite_array("tones_hz", tones_hz, ndim=1))
+    for i, f in enumerate(tones):
+        below_nyquist(f"tones_hz[{i}]", f, Ts)
+    n = int(positive("n", n))
+    phases = np.zeros_like(tones) if phases is None else finite_array("phases", phases, ndim=1)
+    if phases.shape != tones.shape:
+        raise ValueError(f"phases must have the shape of tones_hz {tones.shape}, got {phases.shape}")
+    k = np.arange(n)
+    return amplitude * np.cos(2 * np.pi * np.outer(k, tones) * Ts + phases).sum(axis=1)
+
+
+def bandpass_gain(fc_hz, r, Ts):
+    """K of eq. (12b): the gain that makes |H_BPF| = 1 at w_c.
+
+    K = (1 - r) sqrt(r^2 - 2 r cos(2 w_c) + 1) / sqrt(2 (1 - cos 2 w_c)), w_c = 2 pi fc Ts.
+    (The extracted print places the '+1' outside the root; only the form above gives
+    unit gain at w_c.)
+    """
+    Ts = positive("Ts", Ts)
+    fc_hz = below_nyquist("fc_hz", fc_hz, Ts)
+    r = in_range("r", r, 0.0, 1.0, low_open=True, high_open=True)
+    w = 2 * np.pi * fc_hz * Ts
+    return float((1 - r) * np.sqrt(r * r - 2 * r * np.cos(2 * w) + 1)
+                 / np.sqrt(2 * (1 - np.cos(2 * w))))
+
+
+def bandpass(fc_hz, r, Ts):
+    """Band-pass filter of eq. (12): K (z^2 - 1)/(z^2 - 2 r cos(w_c) z + r^2), K of (12b).
+
+    Returns ``(b, a)`` in powers of z^-1 with a[0] = 1.
+    """
+    K = bandpass_gain(fc_hz, r, Ts)
+    w = 2 * np.pi * fc_hz * Ts
+    return K * np.array([1.0, 0.0, -1.0]), np.array([1.0, -2 * r * np.cos(w), r * r])
+
+
+def fir_response(lam, f_hz, Ts):
+    """Frequency response of the estimation filter (13), 1 - 2 lam e^{-jw} + e^{-2jw} (14)."""
+    lam = in_range("lam", lam, -1.0, 1.0)
+    zinv = np.exp(-2j * np.pi * np.asarray(f_hz, float) * positive("Ts", Ts))
+    return 1 - 2 * lam * zinv + zinv**2
+
+
+def fir_output(x, lam):
+    """y_k = x_k - 2 lam x_{k-1} + x_{k-2}, eq. (13), for k >= 2 (length n - 2)."""
+    x = finite_array("x", x, ndim=(1, 2))
+    lam = in_range("lam", lam, -1.0, 1.0)
+    return x[..., 2:] - 2 * lam * x[..., 1:-1] + x[..., :-2]
+
+
+# --- lambda, frequency and the cost --------------------------------------------------
+
+def frequency_hz(lam, Ts):
+    """Frequency whose zero the filter (13) places at lambda: arccos(lambda)/(2 pi Ts), (22)."""
+    lam_arr = np.asarray(lam, float)
+    if np.any(~np.isfinite(lam_arr)) or np.any(np.abs(lam_arr) > 1):
+        raise ValueError(f"lam must lie in [-1, 1], got {lam!r}")
+    return np.arccos(lam_arr) / (2 * np.pi * positive("Ts", Ts))
+
+
+def lambda_of(f_hz, Ts):
+    """lambda = cos(2 pi f Ts), eq. (22), the coefficient that nulls f_hz."""
+    Ts = positive("Ts", Ts)
+    return np.cos(2 * np.pi * np.asarray(f_hz, float) * Ts)
+
+
+def autocorrelation(x, max_lag=2):
+    """Biased sample autocorrelation R(l) = (1/n) sum_k x_k x_{k-l}, l = 0..max_lag (19)."""
+    x = finite_array("x", x, ndim=1)
+    n = x.size
+    return np.array([np.dot(x[l:], x[:n - l]) / n for l in range(int(max_lag) + 1)])
+
+
+def cost(lam, R):
+    """J(lambda) = 4 lam^2 R(0) - 8 lam R(1) + 2 R(0) + 2 R(2), eq. (20)."""
+    lam = np.asarray(lam, float)
+    return 4 * lam**2 * R[0] - 8 * lam * R[1] + 2 * R[0] + 2 * R[2]
+
+
+def lambda_star(x):
+    """Optimum lambda* = R(1)/R(0) of a signal, eq. (21)."""
+    R = autocorrelation(x, 1)
+    if R[0] <= 0:
+        raise ValueError("x must not be identically zero")
+    return float(R[1] / R[0])
+
+
+def lambda_star_from_tones(amplitudes, tones_hz, Ts):
+    """Optimum lambda* of a sum of tones, eq. (21): sum a_i^2 cos(w_i Ts) / sum a_i^2."""
+    a2 = finite_array("amplitudes", amplitudes, ndim=1) ** 2
+    c = lambda_of(finite_array("tones_hz", tones_hz, ndim=1), Ts)
+    if a2.shape != c.shape:
+        raise ValueError(f"amplitudes and tones_hz must have one shape, got {a2.shape} and {c.shape}")
+    return float(np.sum(a2 * c) / np.sum(a2))
+
+
+# --- the LMS recursion (31) -----------------------------------------------------------
+
+@njit(cache=True)
+def _lms_kernel(x, mu, lam0, every, out):
+    """lambda_{k+1} = lambda_k + mu/2 y_k x_{k-1}, eq. (31), over the rows of x.
+
+    out[b, j] receives lambda after sample k = j*every + every - 1 ... written every
+    ``every`` samples; out may have zero columns when only the final value is wanted.
+    Returns the final lambda of each row.
+    """
+    batch, n = x.shape
+    final = np.empty(batch)
+    n_out = out.shape[1]
+    for b in range(batch):
+        lam = lam0
+        j = 0
+        for k in range(n):
+            if k >= 2:
+                xm1 = x[b, k - 1]
+                y = x[b, k] - 2.0 * lam * xm1 + x[b, k - 2]
+                lam = lam + 0.5 * mu * y * xm1
+            if (k + 1) % every == 0 and j < n_out:
+                out[b, j] = lam
+                j += 1
+        final[b] = lam
+    return final
+
+
+def theorem1_step_limit(x):
+    """1/gamma with gamma = max |x_k|^2, eq. (35): Theorem 1 needs 0 < mu < 1/gamma (38)."""
+    x = np.asarray(x, float)
+    return 1.0 / np.max(x * x)
+
+
+def lms(x, mu, lam0=0.0, *, every=1, final_only=False):
+    """Tune the estimation filter (13) by the LMS update (31).
+
+    lambda_{k+1} = lambda_k + (mu/2) y_k x_{k-1},  y_k = x_k - 2 lambda_k x_{k-1} + x_{k-2}.
+
+    Parameters
+    ----------
+    x : array, shape (n,) or (batch, n)
+        Band-passed PES; a 2-D input holds one realisation per row.
+    mu : float > 0
+        Step size.  A ``StepSizeWarning`` is issued when mu >= 1/gamma of the signal
+        (Theorem 1, eq. (38)).
+    lam0 : float in [-1, 1]
+        Initial coefficient.
+    every : int >= 1
+        Keep every ``every``-th value of the trajectory.
+    final_only : bool
+        Return only the final lambda (shape () or (batch,)), allocating nothing else.
+
+    Returns
+    -------
+    numpy array
+        lambda after each sample k (shape like ``x``; entries k < 2 equal ``lam0``),
+        every ``every``-th of them, or only the final value.
+    """
+    x = finite_array("x", x, ndim=(1, 2))
+    mu = positive("mu", mu)
+    lam0 = in_range("lam0", lam0, -1.0, 1.0)
+    every = int(every)
+    if every < 1:
+        raise ValueError(f"every must be an integer >= 1, got {every!r}")
+    if x.shape[-1] < 3:
+        raise ValueError(f"x must hold at least 3 samples along its last axis, got {x.shape}")
+    limit = theorem1_step_limit(x)
+    if mu >= limit:
+        warnings.warn(f"mu = {mu:g} is not below 1/gamma = {limit:g} of this signal; "
+                      "Theorem 1 (38) does not guarantee convergence", StepSizeWarning,
+                      stacklevel=2)
+    x2 = np.ascontiguousarray(np.atleast_2d(x))
+    n_out = 0 if final_only else x2.shape[1] // every
+    out = np.empty((x2.shape[0], n_out))
+    final = _lms_kernel(x2, mu, lam0, every, out)
+    if final_only:
+        return final if x.ndim == 2 else final[0]
+    return out if x.ndim == 2 else out[0]

@@ -1,0 +1,124 @@
+"""The estimation experiment of Kang & Kim (2003), section IV, simulated.
+
+The closed servo loop of :mod:`adaptive_servo.hdd` is excited with the tone set (63) or
+(66) at the actuator input; the PES picks up non-repeatable runout and measurement
+noise; the band-pass filter (64) or (67) cleans it; the LMS estimator (31) runs on the
+result.  The paper gives neither its DSP units nor its noise, so this module states
+them (:data:`PES_COUNTS_PER_UNIT`, :class:`Noise`) and every chapter that uses them says so.
+"""
+
+from dataclasses import dataclass, field
+
+import control
+import numpy as np
+from scipy import signal
+
+from . import estimator, hdd, paper
+from ._checks import positive
+
+PES_COUNTS_PER_UNIT = 2.0**15
+"""DSP scaling of the PES: counts per unit of the model's position (a Q15 fixed-point
+choice of this book).  With unit-amplitude tones it gives a band-passed PES of about
+10 counts RMS for mode 1, where the paper's step sizes satisfy Theorem 1's (38)."""
+
+
+@dataclass(frozen=True)
+class Noise:
+    """Noise added to the position before it is read as PES, in PES counts (our choice).
+
+    ``nrro_rms``: non-repeatable runout, white noise through a second-order Butterworth
+    low-pass at ``nrro_corner_hz`` (runout lives mostly below the servo bandwidth);
+    ``measurement_rms``: white PES demodulation noise.  Both enter
+    at the output and reach the PES through the sensitivity S = 1/(1 + L).
+    """
+
+    nrro_rms: float = 20.0
+    nrro_corner_hz: float = 500.0
+    measurement_rms: float = 2.0
+
+
+NO_NOISE = Noise(0.0, 500.0, 0.0)
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One estimation run: the tone set, the band-pass filter and the loop it excites."""
+
+    tones_hz: np.ndarray
+    bpf: tuple
+    modes: tuple = hdd.DEFAULT_MODES
+    noise: Noise = field(default_factory=Noise)
+    Ts: float = paper.TS
+
+
+def printed_bpf(spec):
+    """(b, a) of a band-pass filter exactly as printed, (64) or (67)."""
+    return spec["K"] * np.array(spec["b"]), np.array(spec["a"])
+
+
+MODE1 = Scenario(paper.TONES_MODE1_HZ, printed_bpf(paper.BPF_MODE1))
+"""First-mode experiment: tones (63), band-pass filter (64) as printed."""
+MODE2 = Scenario(paper.TONES_MODE2_HZ, printed_bpf(paper.BPF_MODE2))
+"""Second-mode experiment: tones (66), band-pass filter (67) as printed."""
+
+
+@dataclass(frozen=True)
+class Run:
+    """Signals of one simulated run (all in PES counts except the excitation)."""
+
+    excitation: np.ndarray
+    pes: np.ndarray
+    filtered: np.ndarray
+    settle: int
+
+    @property
+    def x(self):
+        """The band-passed PES after the loop's transient, what the estimator sees."""
+        return self.filtered[self.settle:]
+
+
+def noise_to_pes(noise, n, Ts, rng):
+    """Output noise (NRRO + measurement) in counts, before the loop acts on it."""
+    b, a = signal.butter(2, noise.nrro_corner_hz, fs=1.0 / Ts)
+    raw = signal.lfilter(b, a, rng.standard_normal(n))
+    raw *= noise.nrro_rms / max(np.std(raw), 1e-300)
+    return raw + noise.measurement_rms * rng.standard_normal(n)
+
+
+def simulate(scenario, n=20000, seed=0, settle=2000, amplitude=1.0):
+    """Excite the loop with the scenario's tones and return the PES and band-passed PES.
+
+    PES = -P S ext - S d (ext at the actuator input, d the output noise), in counts
+    (:data:`PES_COUNTS_PER_UNIT`); the first ``settle`` samples of the filtered PES are
+    the loop's transient and are excluded from :attr:`Run.x`.
+    """
+    n = int(positive("n", n))
+    Ts = scenario.Ts
+    rng = np.random.default_rng(seed)
+    ext = estimator.excitation(scenario.tones_hz, Ts, n, amplitude)
+    t = np.arange(n) * Ts
+    to_pes = hdd.excitation_to_pes(scenario.modes, Ts=Ts)
+    pes = control.forced_response(to_pes, T=t, U=ext).outputs * PES_COUNTS_PER_UNIT
+    if scenario.noise.nrro_rms or scenario.noise.measurement_rms:
+        S = control.feedback(1, hdd.open_loop(scenario.modes, Ts=Ts), sign=-1)
+        d = noise_to_pes(scenario.noise, n, Ts, rng)
+        pes = pes - control.forced_response(S, T=t, U=d).outputs
+    b, a = scenario.bpf
+    return Run(ext, pes, signal.lfilter(b, a, pes), int(settle))
+
+
+def tone_amplitudes(scenario, amplitude=1.0):
+    """Steady-state amplitude of each tone in the band-passed PES [counts], from the
+    frequency responses (no simulation): |P S| |H_BPF| per tone."""
+    to_pes = hdd.excitation_to_pes(scenario.modes, Ts=scenario.Ts)
+    b, a = scenario.bpf
+    zinv = np.exp(-2j * np.pi * scenario.tones_hz * scenario.Ts)
+    h_bpf = np.polyval(b[::-1], zinv) / np.polyval(a[::-1], zinv)
+    return (amplitude * PES_COUNTS_PER_UNIT
+            * np.abs(hdd.frequency_response(to_pes, scenario.tones_hz)) * np.abs(h_bpf))
+
+
+def predicted_lambda_star(scenario):
+    """lambda* of (21) from the tone amplitudes of the noise-free closed loop."""
+    return estimator.lambda_star_from_tones(tone_amplitudes(scenario), scenario.tones_hz,
+                                            scenario.Ts)

@@ -1,0 +1,107 @@
+"""Digital notch filters of Kang & Kim (2003), eqs. (6)-(9) and (60)-(61).
+
+A notch is returned as ``(b, a)``, coefficients in powers of z^-1 with ``a[0] = 1``, the
+form ``scipy.signal.lfilter``/``freqz`` take.  The depth is given in dB
+(``depth_db < 0``): the paper's constant a of (6) is ``10**(depth_db/20)``.
+"""
+
+import numpy as np
+import control
+
+from ._checks import below_nyquist, finite, in_range, positive
+
+
+def _depth_factor(depth_db):
+    depth_db = finite("depth_db", depth_db)
+    if depth_db >= 0:
+        raise ValueError(f"depth_db must be < 0 dB (a notch attenuates), got {depth_db!r}")
+    return 10.0 ** (depth_db / 20.0)
+
+
+def continuous(f_hz, depth_db, xi):
+    """Continuous notch, eq. (6): (s^2 + 2 xi a wc s + wc^2) / (s^2 + 2 xi wc s + wc^2).
+
+    ``f_hz`` centre frequency [Hz], ``depth_db`` gain at the centre [dB] (a = 10^(depth/20)),
+    ``xi`` > 0 the damping that sets the width.  Returns a ``control.TransferFunction``.
+    """
+    f_hz = positive("f_hz", f_hz)
+    a = _depth_factor(depth_db)
+    xi = positive("xi", xi)
+    wc = 2 * np.pi * f_hz
+    return control.tf([1.0, 2 * xi * a * wc, wc * wc], [1.0, 2 * xi * wc, wc * wc])
+
+
+def prewarped_omega(f_hz, Ts):
+    """Omega_c = tan(wc Ts / 2), eq. (8b), dimensionless."""
+    Ts = positive("Ts", Ts)
+    f_hz = below_nyquist("f_hz", f_hz, Ts)
+    return float(np.tan(np.pi * f_hz * Ts))
+
+
+def _coefficients(omega, depth, xi):
+    """(b, a) of eq. (9b) from the prewarped Omega_c, depth factor a and damping xi."""
+    den = 1 + 2 * xi * omega + omega**2
+    b = np.array([1 + 2 * xi * depth * omega + omega**2, 2 * (omega**2 - 1),
+                  1 - 2 * xi * depth * omega + omega**2]) / den
+    a = np.array([den, 2 * (omega**2 - 1), 1 - 2 * xi * omega + omega**2]) / den
+    return b, a
+
+
+def design(f_hz, Ts, depth_db, xi):
+    """Digital notch centred at f_hz, eq. (9): bilinear transform of the prewarped (8).
+
+    Returns ``(b, a)`` = ((alpha0, alpha1, alpha2), (1, beta1, beta2)).  The gain is
+    exactly ``depth_db`` at ``f_hz`` and 1 at DC and at Nyquist.
+    """
+    omega = prewarped_omega(f_hz, Ts)
+    return _coefficients(omega, _depth_factor(depth_db), positive("xi", xi))
+
+
+def from_lambda(lam, Ts, depth_db, xi):
+    """Notch centred where the estimation filter's zero sits, eqs. (60)-(61).
+
+    With lambda* = cos(wr Ts), Omega_c^2 = (1 - lambda*)/(1 + lambda*) (60) and the
+    coefficients reduce to (61): alpha0 = (1 + xi a s)/(1 + xi s), alpha1 = beta1 =
+    -2 lambda*/(1 + xi s), alpha2 = (1 - xi a s)/(1 + xi s), beta2 = (1 - xi s)/(1 + xi s)
+    with s = sqrt(1 - lambda*^2).  ``Ts`` is accepted for symmetry with :func:`design`
+    and validated, although (61) does not depend on it.
+    """
+    lam = in_range("lam", lam, -1.0, 1.0, low_open=True, high_open=True)
+    positive("Ts", Ts)
+    depth = _depth_factor(depth_db)
+    xi = positive("xi", xi)
+    s = np.sqrt(1 - lam * lam)
+    den = 1 + xi * s
+    b = np.array([1 + xi * depth * s, -2 * lam, 1 - xi * depth * s]) / den
+    a = np.array([1.0, -2 * lam / den, (1 - xi * s) / den])
+    return b, a
+
+
+def xi_from_coefficients(lam, beta2):
+    """The damping xi that makes beta2 of (61) equal a given value, for lambda*."""
+    lam = in_range("lam", lam, -1.0, 1.0, low_open=True, high_open=True)
+    s = np.sqrt(1 - lam * lam)
+    return float((1 - beta2) / (1 + beta2) / s)
+
+
+def response(b, a, f_hz, Ts):
+    """Complex frequency response of (b, a) in powers of z^-1 at f_hz."""
+    zinv = np.exp(-2j * np.pi * np.asarray(f_hz, float) * positive("Ts", Ts))
+    num = np.polyval(np.asarray(b, float)[::-1], zinv)
+    den = np.polyval(np.asarray(a, float)[::-1], zinv)
+    return num / den
+
+
+def phase_loss_deg(b, a, f_hz, Ts):
+    """Phase lag the filter adds at f_hz [deg, positive for a lag]."""
+    return float(-np.degrees(np.angle(response(b, a, f_hz, Ts))))
+
+
+def width_hz(b, a, Ts, level_db=-3.0, n=20001):
+    """Width of the band where the notch gain is below ``level_db`` [Hz]."""
+    f = np.linspace(0.0, 0.5 / positive("Ts", Ts), n)
+    below = 20 * np.log10(np.abs(response(b, a, f, Ts))) < level_db
+    if not below.any():
+        return 0.0
+    idx = np.nonzero(below)[0]
+    return float(f[idx[-1]] - f[idx[0]])

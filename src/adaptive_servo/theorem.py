@@ -1,0 +1,133 @@
+"""Theorem 1 of Kang & Kim (2003): the LMS estimate is ultimately bounded, eqs. (32)-(46).
+
+With e_k = lambda_k - lambda*, the update (31) gives the scalar time-varying system
+e_{k+1} = (1 - mu x_{k-1}^2) e_k + mu q_k (32), q_k = x_{k-1} y*_k / 2 (33).  Under
+gamma = max x_k^2 (35), sum_{i=k+1}^{k+h} x_i^2 >= delta for all k (36) and |q_k| <= M
+(37), every 0 < mu < 1/gamma (38) gives lim |e_k| <= N(mu) = M mu e^{delta mu} /
+(1 - e^{-delta mu / h}) (39).
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._checks import finite, finite_array, in_range, positive
+
+
+def q(x, lam_star):
+    """q_k = x_{k-1} (x_k - 2 lambda* x_{k-1} + x_{k-2}) / 2, eq. (33), for k >= 2."""
+    x = finite_array("x", x, ndim=1)
+    lam_star = in_range("lam_star", lam_star, -1.0, 1.0)
+    return 0.5 * x[1:-1] * (x[2:] - 2 * lam_star * x[1:-1] + x[:-2])
+
+
+def excitation_level(x, h):
+    """delta(h) = min_k sum_{i=k+1}^{k+h} x_i^2, eq. (36), over the record."""
+    x = finite_array("x", x, ndim=1)
+    h = int(h)
+    if not 1 <= h <= x.size:
+        raise ValueError(f"h must be an integer in [1, {x.size}], got {h!r}")
+    c = np.concatenate([[0.0], np.cumsum(x * x)])
+    return float(np.min(c[h:] - c[:-h]))
+
+
+@dataclass(frozen=True)
+class Assumptions:
+    """The constants of (35)-(37) measured from a signal, for one window length h."""
+
+    gamma: float
+    h: int
+    delta: float
+    M: float
+    lam_star: float
+
+
+def measure(x, h, lam_star=None):
+    """gamma (35), delta for window h (36) and M (37) of a signal; lambda* defaults to (21)."""
+    x = finite_array("x", x, ndim=1)
+    if lam_star is None:
+        lam_star = float(np.dot(x[1:], x[:-1]) / np.dot(x, x))
+    qk = q(x, lam_star)
+    return Assumptions(gamma=float(np.max(x * x)), h=int(h), delta=excitation_level(x, h),
+                       M=float(np.max(np.abs(qk))), lam_star=float(lam_star))
+
+
+def bound(mu, M, delta, h):
+    """Ultimate bound N(mu) = M mu e^{delta mu} / (1 - e^{-delta mu / h}), eq. (39)."""
+    mu = np.asarray(mu, float)
+    if np.any(~np.isfinite(mu)) or np.any(mu <= 0):
+        raise ValueError(f"mu must be > 0, got {mu!r}")
+    M = finite("M", M)
+    if M < 0:
+        raise ValueError(f"M must be >= 0, got {M!r}")
+    delta = positive("delta", delta)
+    h = positive("h", h)
+    return M * mu * np.exp(delta * mu) / (-np.expm1(-delta * mu / h))
+
+
+def bound_derivative(mu, M, delta, h):
+    """dN/dmu of eq. (40): M (1 - e^{-d mu/h})^-2 e^{d mu} {(d mu + 1)(1 - e^{-d mu/h}) - (d mu/h) e^{-d mu/h}}."""
+    mu = np.asarray(mu, float)
+    E = np.exp(-delta * mu / h)
+    return M * (1 - E) ** -2 * np.exp(delta * mu) * ((delta * mu + 1) * (1 - E) - (delta * mu / h) * E)
+
+
+def bound_limit(M, delta, h):
+    """lim_{mu -> 0+} N(mu) = M h / delta (text after (40))."""
+    return positive("M", M) * positive("h", h) / positive("delta", delta)
+
+
+def m_bound(x, lam_star):
+    """Right side of (41): sqrt(gamma) max_k |y*_k| / 2, with y* of (42)."""
+    x = finite_array("x", x, ndim=1)
+    lam_star = in_range("lam_star", lam_star, -1.0, 1.0)
+    y_star = x[2:] - 2 * lam_star * x[1:-1] + x[:-2]
+    return 0.5 * np.sqrt(np.max(x * x)) * np.max(np.abs(y_star))
+
+
+def y_star_bound(amplitudes, tones_hz, f_r_hz, Ts):
+    """Right side of (46): sum_i 2 |a_i| |cos(w_i Ts) - cos(w_r Ts)|."""
+    a = finite_array("amplitudes", amplitudes, ndim=1)
+    w = 2 * np.pi * finite_array("tones_hz", tones_hz, ndim=1) * positive("Ts", Ts)
+    wr = 2 * np.pi * finite("f_r_hz", f_r_hz) * Ts
+    return float(np.sum(2 * np.abs(a) * np.abs(np.cos(w) - np.cos(wr))))
+
+
+def y_star_bound_exact(amplitudes, tones_hz, lam_star, Ts):
+    """(46) with lambda* itself in place of cos(w_r Ts): sum 2|a_i||cos(w_i Ts) - lambda*|."""
+    a = finite_array("amplitudes", amplitudes, ndim=1)
+    w = 2 * np.pi * finite_array("tones_hz", tones_hz, ndim=1) * positive("Ts", Ts)
+    return float(np.sum(2 * np.abs(a) * np.abs(np.cos(w) - lam_star)))
+
+
+def error_recursion(x, mu, e0, lam_star):
+    """Iterate (32) directly: e_{k+1} = (1 - mu x_{k-1}^2) e_k + mu q_k, from e_2 = e0.
+
+    Returns e_k after each sample k >= 2, aligned with :func:`estimator.lms` output[2:].
+    """
+    x = finite_array("x", x, ndim=1)
+    qk = q(x, lam_star)
+    e = finite("e0", e0)
+    out = np.empty(qk.size)
+    for i in range(qk.size):
+        e = (1 - mu * x[i + 1] ** 2) * e + mu * qk[i]
+        out[i] = e
+    return out
+
+
+def best_h(x, mu, lam_star=None, h_values=None):
+    """The window h of (36) giving the tightest bound N(mu) for this signal and mu."""
+    x = finite_array("x", x, ndim=1)
+    if h_values is None:
+        h_values = np.unique(np.geomspace(2, min(x.size // 4, 20000), 60).astype(int))
+    best = None
+    for h in h_values:
+        a = measure(x, h, lam_star)
+        if a.delta <= 0:
+            continue
+        N = float(bound(mu, a.M, a.delta, a.h))
+        if best is None or N < best[0]:
+            best = (N, a)
+    if best is None:
+        raise ValueError("no window h gives delta > 0: the signal is not persistently exciting")
+    return best[1]

@@ -1,0 +1,133 @@
+"""Estimation filter and LMS recursion, eqs. (10)-(31) of Kang & Kim."""
+
+import warnings
+
+import numpy as np
+import pytest
+from scipy import signal
+
+from adaptive_servo import estimator as est
+from adaptive_servo import paper
+
+TS = paper.TS
+
+
+def lms_reference(x, mu, lam0=0.0):
+    """Plain-Python oracle of (31): lambda after each sample."""
+    lam = lam0
+    out = []
+    for k in range(len(x)):
+        if k >= 2:
+            y = x[k] - 2 * lam * x[k - 1] + x[k - 2]
+            lam = lam + 0.5 * mu * y * x[k - 1]
+        out.append(lam)
+    return np.array(out)
+
+
+@pytest.fixture(scope="module")
+def tones_signal():
+    rng = np.random.default_rng(3)
+    x = 10 * est.excitation(paper.TONES_MODE1_HZ, TS, 3000, phases=rng.uniform(0, 2 * np.pi, 21)) / 21
+    return x + 0.1 * rng.standard_normal(x.size)
+
+
+def test_lms_equals_plain_loop(tones_signal):
+    got = est.lms(tones_signal, 1e-4, lam0=0.2)
+    assert np.max(np.abs(got - lms_reference(tones_signal, 1e-4, 0.2))) < 1e-12
+
+
+def test_lms_batch_equals_single_runs(tones_signal):
+    rng = np.random.default_rng(4)
+    batch = tones_signal[None, :] + 0.5 * rng.standard_normal((5, tones_signal.size))
+    got = est.lms(batch, 5e-5)
+    for row, out in zip(batch, got):
+        assert np.max(np.abs(out - est.lms(row, 5e-5))) < 1e-12
+        assert np.max(np.abs(out - lms_reference(row, 5e-5))) < 1e-12
+
+
+def test_lms_decimated_and_final_only_views(tones_signal):
+    full = est.lms(tones_signal, 1e-4)
+    every = est.lms(tones_signal, 1e-4, every=7)
+    assert np.array_equal(every, full[6::7][: len(every)])
+    assert est.lms(tones_signal, 1e-4, final_only=True) == full[-1]
+    assert est.lms(np.vstack([tones_signal] * 3), 1e-4, final_only=True).shape == (3,)
+
+
+def test_lms_converges_to_lambda_star_of_a_single_tone():
+    x = 5 * np.cos(2 * np.pi * 7400 * TS * np.arange(20000) + 0.3)
+    lam = est.lms(x, 1e-3)
+    assert lam[-1] == pytest.approx(np.cos(2 * np.pi * 7400 * TS), abs=1e-6)
+    assert est.frequency_hz(lam[-1], TS) == pytest.approx(7400, abs=0.1)
+
+
+def test_lambda_star_minimises_cost_from_autocorrelation(tones_signal):
+    R = est.autocorrelation(tones_signal, 2)
+    lam_star = est.lambda_star(tones_signal)
+    grid = np.linspace(-1, 1, 4001)
+    assert grid[np.argmin(est.cost(grid, R))] == pytest.approx(lam_star, abs=1e-3)
+    # J(lambda) from (20) is the mean square of the FIR output (15) up to end effects
+    y = est.fir_output(tones_signal, 0.3)
+    assert est.cost(0.3, R) == pytest.approx(np.mean(y**2), rel=2e-3)
+
+
+def test_lambda_star_of_tones_closed_form_matches_long_signal():
+    tones = np.array([7000.0, 7400.0, 7800.0])
+    amps = np.array([0.3, 1.0, 0.5])
+    rng = np.random.default_rng(5)
+    k = np.arange(400000)
+    x = sum(a * np.cos(2 * np.pi * f * TS * k + rng.uniform(0, 6.3)) for a, f in zip(amps, tones))
+    assert est.lambda_star(x) == pytest.approx(est.lambda_star_from_tones(amps, tones, TS), abs=1e-4)
+
+
+def test_fir_response_zero_and_gain_formula():
+    lam = est.lambda_of(8000.0, TS)
+    f = np.linspace(0, 0.5 / TS, 50)
+    H = est.fir_response(lam, f, TS)
+    assert np.allclose(np.abs(H), 2 * np.abs(np.cos(2 * np.pi * f * TS) - lam), atol=1e-12)  # (14)
+    assert abs(est.fir_response(lam, 8000.0, TS)) < 1e-12
+
+
+def test_bandpass_unit_gain_at_fc_and_matches_printed_64():
+    b, a = est.bandpass(7800.0, 0.6, TS)
+    _, h = signal.freqz(b, a, worN=[7800.0], fs=1 / TS)
+    assert abs(h[0]) == pytest.approx(1.0, abs=1e-12)
+    assert b[0] == pytest.approx(paper.BPF_MODE1["K"], abs=5e-5)
+    assert a[1] == pytest.approx(paper.BPF_MODE1["a"][1], abs=1e-3)
+
+
+def test_frequency_and_lambda_are_inverse():
+    f = np.array([100.0, 7400.0, 11000.0])
+    assert np.allclose(est.frequency_hz(est.lambda_of(f, TS), TS), f, rtol=1e-12)
+
+
+def test_warning_when_mu_exceeds_theorem_bound(tones_signal):
+    limit = est.theorem1_step_limit(tones_signal)
+    with pytest.warns(est.StepSizeWarning, match="Theorem 1"):
+        est.lms(tones_signal, 1.5 * limit)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        est.lms(tones_signal, 0.5 * limit)
+
+
+@pytest.mark.parametrize("call, fragment", [
+    (lambda: est.lms(np.ones(10), 0.0), "mu must be > 0"),
+    (lambda: est.lms(np.ones(10), -1e-5), "mu must be > 0"),
+    (lambda: est.lms(np.ones(10), 1e-5, lam0=1.5), "lam0 must lie in \\[-1, 1\\]"),
+    (lambda: est.lms(np.array([1.0, np.nan, 2.0]), 1e-5), "x must contain only finite"),
+    (lambda: est.lms(np.ones((2, 2, 2)), 1e-5), "x must have ndim"),
+    (lambda: est.lms(np.ones(10), 1e-5, every=0), "every must be an integer >= 1"),
+    (lambda: est.bandpass(7800, 1.0, TS), "r must lie in \\(0, 1\\)"),
+    (lambda: est.bandpass(7800, 0.0, TS), "r must lie in \\(0, 1\\)"),
+    (lambda: est.bandpass(12000, 0.6, TS), "fc_hz must lie in"),
+    (lambda: est.frequency_hz(1.01, TS), "lam must lie in \\[-1, 1\\]"),
+    (lambda: est.fir_response(-1.2, 100.0, TS), "lam must lie in \\[-1, 1\\]"),
+    (lambda: est.excitation([7000.0, 12000.0], TS, 10), "tones_hz\\[1\\] must lie in"),
+])
+def test_bad_input_raises(call, fragment):
+    with pytest.raises(ValueError, match=fragment):
+        call()
+
+
+def test_lms_rejects_non_numeric():
+    with pytest.raises(TypeError, match="x must be a real numeric array"):
+        est.lms(np.array(["a", "b", "c"]), 1e-5)

@@ -1,0 +1,87 @@
+"""Notch filters, eqs. (6)-(9) and (60)-(61) of Kang & Kim."""
+
+import control
+import numpy as np
+import pytest
+from scipy import signal
+
+from adaptive_servo import notch, paper
+
+TS = paper.TS
+
+
+def test_design_has_depth_at_centre_and_unit_gain_far_away():
+    b, a = notch.design(7400.0, TS, -20.0, 0.3)
+    assert a[0] == 1.0
+    g = np.abs(notch.response(b, a, [7400.0, 0.0, 0.5 / TS], TS))
+    assert 20 * np.log10(g[0]) == pytest.approx(-20.0, abs=1e-9)
+    assert g[1] == pytest.approx(1.0, abs=1e-12) and g[2] == pytest.approx(1.0, abs=1e-12)
+
+
+def test_design_equals_python_control_tustin_with_prewarping():
+    f, depth, xi = 7400.0, -20.0, 0.3
+    b, a = notch.design(f, TS, depth, xi)
+    ref = control.sample_system(notch.continuous(f, depth, xi), TS, method="bilinear",
+                                prewarp_frequency=2 * np.pi * f)
+    num, den = np.asarray(ref.num[0][0]), np.asarray(ref.den[0][0])
+    assert np.allclose(b, num / den[0], atol=1e-12) and np.allclose(a, den / den[0], atol=1e-12)
+
+
+def test_design_matches_scipy_iirnotch_in_the_infinitely_deep_limit():
+    """iirnotch(w0, Q) is eq. (9) with a -> 0 and bandwidth 2 arctan(xi sin w0)."""
+    f, xi = 7400.0, 0.3
+    w0 = 2 * np.pi * f * TS
+    bw = 2 * np.arctan(xi * np.sin(w0))
+    b_ref, a_ref = signal.iirnotch(w0 / np.pi, w0 / bw)
+    b, a = notch.design(f, TS, -400.0, xi)
+    assert np.allclose(b, b_ref, atol=1e-12) and np.allclose(a, a_ref, atol=1e-12)
+
+
+@pytest.mark.parametrize("f_hz", [1000.0, 7400.0, 10050.0])
+def test_from_lambda_equals_design_at_the_same_frequency(f_hz):
+    lam = np.cos(2 * np.pi * f_hz * TS)
+    b1, a1 = notch.design(f_hz, TS, -20.0, 0.3)
+    b2, a2 = notch.from_lambda(lam, TS, -20.0, 0.3)
+    assert np.allclose(b1, b2, atol=1e-12) and np.allclose(a1, a2, atol=1e-12)
+
+
+def test_poles_inside_unit_circle_for_a_range_of_parameters():
+    for f in np.linspace(200, 11000, 12):
+        for xi in (0.01, 0.3, 2.0):
+            _, a = notch.design(f, TS, -30.0, xi)
+            assert np.all(np.abs(np.roots(a)) < 1)
+
+
+def test_wider_notch_costs_more_phase_at_crossover():
+    losses = [notch.phase_loss_deg(*notch.design(7400, TS, -20, xi), 1200, TS)
+              for xi in (0.1, 0.3, 0.5)]
+    widths = [notch.width_hz(*notch.design(7400, TS, -20, xi), TS) for xi in (0.1, 0.3, 0.5)]
+    assert np.all(np.diff(losses) > 0) and np.all(np.diff(widths) > 0)
+
+
+def test_continuous_notch_gain():
+    G = notch.continuous(1000.0, -20.0, 0.5)
+    g = abs(G(2j * np.pi * 1000.0))
+    assert g == pytest.approx(0.1, rel=1e-12)
+
+
+def test_xi_from_coefficients_inverts_from_lambda():
+    b, a = notch.from_lambda(-0.461, TS, -20, 0.2)
+    assert notch.xi_from_coefficients(-0.461, a[2]) == pytest.approx(0.2, rel=1e-12)
+
+
+@pytest.mark.parametrize("call, fragment", [
+    (lambda: notch.design(7400, TS, 0.0, 0.3), "depth_db must be < 0 dB"),
+    (lambda: notch.design(7400, TS, 3.0, 0.3), "depth_db must be < 0 dB"),
+    (lambda: notch.design(7400, TS, -20, 0.0), "xi must be > 0"),
+    (lambda: notch.design(7400, TS, -20, -1.0), "xi must be > 0"),
+    (lambda: notch.design(12000, TS, -20, 0.3), "f_hz must lie in \\(0, 11337"),
+    (lambda: notch.design(7400, 0.0, -20, 0.3), "Ts must be > 0"),
+    (lambda: notch.from_lambda(1.2, TS, -20, 0.3), "lam must lie in \\(-1, 1\\)"),
+    (lambda: notch.from_lambda(-1.0, TS, -20, 0.3), "lam must lie in \\(-1, 1\\)"),
+    (lambda: notch.from_lambda(float("nan"), TS, -20, 0.3), "lam must be finite"),
+    (lambda: notch.from_lambda(-0.5, TS, -20, 0.0), "xi must be > 0"),
+])
+def test_bad_input_raises(call, fragment):
+    with pytest.raises(ValueError, match=fragment):
+        call()

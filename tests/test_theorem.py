@@ -1,0 +1,85 @@
+"""Theorem 1 of Kang & Kim, eqs. (32)-(46)."""
+
+import numpy as np
+import pytest
+
+from adaptive_servo import estimator as est
+from adaptive_servo import paper, theorem
+
+TS = paper.TS
+
+
+@pytest.fixture(scope="module")
+def x():
+    rng = np.random.default_rng(7)
+    k = np.arange(20000)
+    tones = paper.TONES_MODE1_HZ
+    amps = np.exp(-((tones - 7400) / 200) ** 2)
+    return 3 * sum(a * np.cos(2 * np.pi * f * TS * k + rng.uniform(0, 6.3)) for a, f in zip(amps, tones))
+
+
+def test_error_recursion_32_reproduces_lms(x):
+    lam_star = est.lambda_star(x)
+    mu = 0.3 * est.theorem1_step_limit(x)
+    lam = est.lms(x, mu, lam0=0.5)
+    e = theorem.error_recursion(x, mu, 0.5 - lam_star, lam_star)
+    assert np.max(np.abs(e - (lam[2:] - lam_star))) < 1e-12
+
+
+def test_mean_of_q_vanishes_at_lambda_star(x):  # eq. (34)
+    lam_star = est.lambda_star(x)
+    qk = theorem.q(x, lam_star)
+    assert abs(qk.mean()) < 1e-2 * np.abs(qk).mean()
+
+
+def test_bound_is_increasing_and_has_the_stated_limit(x):
+    a = theorem.measure(x, 200)
+    mus = np.geomspace(1e-8, 1 / a.gamma, 50)
+    N = theorem.bound(mus, a.M, a.delta, a.h)
+    assert np.all(np.diff(N) > 0)                                          # (40)
+    mus = np.geomspace(1e-3 / a.gamma, 1 / a.gamma, 30)  # (40) loses digits to cancellation below
+    dN = theorem.bound_derivative(mus, a.M, a.delta, a.h)
+    eps = 1e-6
+    num = (theorem.bound(mus * (1 + eps), a.M, a.delta, a.h)
+           - theorem.bound(mus * (1 - eps), a.M, a.delta, a.h)) / (2 * eps * mus)
+    assert np.allclose(dN, num, rtol=1e-4)
+    assert theorem.bound(1e-12, a.M, a.delta, a.h) == pytest.approx(
+        theorem.bound_limit(a.M, a.delta, a.h), rel=1e-6)
+
+
+def test_observed_error_stays_below_bound(x):
+    lam_star = est.lambda_star(x)
+    for frac in (0.05, 0.2, 0.8):
+        mu = frac * est.theorem1_step_limit(x)
+        a = theorem.best_h(x, mu, lam_star)
+        e = np.abs(est.lms(x, mu, lam0=0.0) - lam_star)
+        assert e[len(e) // 2:].max() <= theorem.bound(mu, a.M, a.delta, a.h)
+
+
+def test_m_bound_41_and_y_star_bound_46(x):
+    lam_star = est.lambda_star(x)
+    M = theorem.measure(x, 100, lam_star).M
+    assert M <= theorem.m_bound(x, lam_star) * (1 + 1e-12)
+    y_star = x[2:] - 2 * lam_star * x[1:-1] + x[:-2]
+    tones = paper.TONES_MODE1_HZ
+    amps = 3 * np.exp(-((tones - 7400) / 200) ** 2)
+    assert np.max(np.abs(y_star)) <= theorem.y_star_bound_exact(amps, tones, lam_star, TS) * (1 + 1e-9)
+
+
+def test_excitation_level_window(x):
+    d1 = theorem.excitation_level(x, 10)
+    d2 = theorem.excitation_level(x, 20)
+    assert 0 <= d1 <= d2
+
+
+@pytest.mark.parametrize("call, fragment", [
+    (lambda: theorem.bound(0.0, 1.0, 1.0, 10), "mu must be > 0"),
+    (lambda: theorem.bound(-1e-5, 1.0, 1.0, 10), "mu must be > 0"),
+    (lambda: theorem.bound(1e-5, 1.0, 0.0, 10), "delta must be > 0"),
+    (lambda: theorem.bound(1e-5, -1.0, 1.0, 10), "M must be >= 0"),
+    (lambda: theorem.q(np.ones(5), 1.5), "lam_star must lie in"),
+    (lambda: theorem.excitation_level(np.ones(5), 0), "h must be an integer in"),
+])
+def test_bad_input_raises(call, fragment):
+    with pytest.raises(ValueError, match=fragment):
+        call()
