@@ -17,6 +17,10 @@ class Comparison:
     ``tol`` is absolute in the unit of the quantity unless ``relative`` is true, in
     which case it is a fraction of the printed value.  ``why`` says where the
     tolerance comes from (rounding of the print, unknown damping, ...).
+
+    ``expect="differ"`` marks a printed value that the chapter has shown does *not*
+    follow from the paper's own parameters: the row then asserts that the difference
+    is larger than the tolerance, and ``why`` names the cause found.
     """
 
     quantity: str
@@ -27,15 +31,30 @@ class Comparison:
     unit: str = ""
     relative: bool = False
     why: str = ""
+    expect: str = "agree"
+
+    def __post_init__(self):
+        if self.expect not in ("agree", "differ"):
+            raise ValueError(f"expect must be 'agree' or 'differ', got {self.expect!r}")
 
     @property
     def difference(self):
         return self.ours - self.printed
 
     @property
-    def ok(self):
+    def within(self):
         limit = self.tol * abs(self.printed) if self.relative else self.tol
         return bool(np.isfinite(self.ours) and abs(self.difference) <= limit)
+
+    @property
+    def ok(self):
+        return self.within == (self.expect == "agree")
+
+    @property
+    def verdict(self):
+        if self.ok:
+            return "agrees" if self.within else "differs (explained)"
+        return "UNEXPECTED: " + ("differs" if not self.within else "now agrees")
 
     @property
     def tolerance_text(self):
@@ -48,11 +67,11 @@ def _fmt(x):
 
 def markdown(rows):
     """The comparison rows as a Markdown table (quantity, source, paper, book, ...)."""
-    head = ("| quantity | source | paper | this book | difference | tolerance | verdict |\n"
-            "|---|---|---|---|---|---|---|\n")
+    head = ("| quantity | source | paper | this book | difference | tolerance | verdict | why |\n"
+            "|---|---|---|---|---|---|---|---|\n")
     body = "".join(
         f"| {r.quantity} | {r.source} | {_fmt(r.printed)} {r.unit} | {_fmt(r.ours)} {r.unit} "
-        f"| {_fmt(r.difference)} | {r.tolerance_text} | {'agrees' if r.ok else 'DIFFERS'} |\n"
+        f"| {_fmt(r.difference)} | {r.tolerance_text} | {r.verdict} | {r.why} |\n"
         for r in rows)
     return head + body
 
@@ -62,6 +81,6 @@ def assert_all(rows):
     bad = [r for r in rows if not r.ok]
     if bad:
         lines = "; ".join(f"{r.quantity}: paper {r.printed}, book {r.ours} "
-                          f"(tolerance {r.tolerance_text})" for r in bad)
+                          f"(tolerance {r.tolerance_text}, expected to {r.expect})" for r in bad)
         raise AssertionError(f"{len(bad)} reproduction(s) out of tolerance: {lines}")
     return True
