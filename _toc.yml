@@ -5,3 +5,8 @@ parts:
   - caption: "Part I: the adaptive notch (Kang & Kim)"
     chapters:
       - file: book/servo_loop
+      - file: book/notch_design
+      - file: book/estimation_filter
+      - file: book/lms_convergence
+      - file: book/theorem1
+      - file: book/adaptive_notch
