@@ -18,6 +18,7 @@ from scipy.optimize import brentq
 
 from . import paper
 from ._checks import below_nyquist, finite, in_range, positive
+from .lti import frequency_response
 
 DEFAULT_MODES = ((paper.MODE1_HZ_ESTIMATED, 0.03), (paper.MODE2_HZ_ESTIMATED, 0.03))
 """Resonance modes ((f_hz, damping), ...) used when none are given.
@@ -251,22 +252,7 @@ def excitation_to_pes(modes=DEFAULT_MODES, notches=(), *, Ka=paper.KA, Ts=paper.
     return -control.feedback(P, CN, sign=-1)
 
 
-# --- frequency response and margins --------------------------------------------------
-
-def frequency_response(sys, f_hz):
-    """Complex response of a discrete SISO system at f_hz: C (zI - A)^-1 B + D, z = e^{j w Ts}."""
-    f = np.atleast_1d(np.asarray(f_hz, float))
-    Ts = sys.dt
-    if not Ts or Ts is True:
-        raise ValueError(f"sys must be discrete with a numeric dt, got dt={Ts!r}")
-    A, B, C, D = (np.asarray(m, complex) for m in (sys.A, sys.B, sys.C, sys.D))
-    z = np.exp(2j * np.pi * f * Ts)
-    n = A.shape[0]
-    eye = np.eye(n)
-    X = np.linalg.solve(z[:, None, None] * eye - A, np.broadcast_to(B, (len(f), n, 1)))
-    resp = (C @ X)[:, 0, 0] + D[0, 0]
-    return resp if np.ndim(f_hz) else resp[0]
-
+# --- margins (frequency_response lives in lti and is re-exported here) ---------------
 
 def _f_grid(Ts, n=4000, f_min_hz=10.0):
     return np.geomspace(f_min_hz, 0.5 / Ts * (1 - 1e-6), n)

@@ -1,0 +1,477 @@
+"""Disturbance compensation by filtered-x LMS, M. S. Kang (2003), eqs. (1)-(29).
+
+The plant y = Gu u + Gd d (1) is fed forward u = D(q^-1) d (2) with a 2-tap compensator
+D = d0 + d1 q^-1 (4) that, at one frequency w_i, equals the ideal -Gd/Gu (3).  Its taps
+are adapted by FXLMS (5) with the reference filtered by a model G^u of Gu (Fig. 1).
+
+Sign convention of this book (the paper's (5) and (8) disagree by a sign):
+the control law is u(k) = W^(k)^T xi(k) with W^ estimating W = [d0, d1] of (4), so that
+y = -Gu{xi^T eps} with eps = W - W^ (6); gradient descent on y^2 then needs
+
+    W^(k+1) = W^(k) - mu x(k) y(k),                 (5, this book's sign)
+
+which gives exactly the error dynamics (9) eps(k+1) = [I - mu x(k) {P x(k)^T}] eps(k).
+The printed '+' belongs to the control law u = -W^T xi.  ``update_sign=+1`` runs the
+printed sign with this control law, which diverges (the Part II set-up chapter shows it).
+
+P = Gu/G^u (8) throughout; its angle is what the paper prints as the 'phase of G^u/Gu'.
+"""
+
+import numpy as np
+import control
+from numba import njit
+from scipy import signal
+
+from . import paper
+from ._checks import below_nyquist, finite, finite_array, positive
+from .lti import frequency_response, ss_arrays, zoh
+
+# --- plant models of section 4 ---------------------------------------------------------
+
+def second_order(zeta, fn_hz):
+    """wn^2 / (s^2 + 2 zeta wn s + wn^2), continuous, wn = 2 pi fn."""
+    zeta = positive("zeta", zeta)
+    w = 2 * np.pi * positive("fn_hz", fn_hz)
+    return control.tf([w * w], [1.0, 2 * zeta * w, w * w])
+
+
+def plant(zeta=paper.FX_ZETA, fn_hz=paper.FX_FN_HZ, tau=paper.FX_TAU, K=None,
+          Ts=1.0 / paper.FX_SAMPLING_HZ):
+    """(Gu, Gd) of section 4.1 sampled with ZOH: Y = Gu {U + K/(s + tau) Omega}.
+
+    K is not given in the paper; the default K = tau gives the disturbance filter
+    unit DC gain (this book's choice).  Gu and Gd are ``control.StateSpace`` with dt=Ts.
+    """
+    tau = positive("tau", tau)
+    K = tau if K is None else finite("K", K)
+    Gu_c = second_order(zeta, fn_hz)
+    Gd_c = Gu_c * control.tf([K], [1.0, tau])
+    return zoh(Gu_c, Ts), zoh(Gd_c, Ts)
+
+
+def filter_model(zeta, fn_hz, Ts=1.0 / paper.FX_SAMPLING_HZ):
+    """The model G^u of Gu used to filter the reference: a ZOH-sampled second-order system."""
+    return zoh(second_order(zeta, fn_hz), Ts)
+
+
+# --- two-tap representations (4), (10)-(12) ---------------------------------------------
+
+def _omega_T(f_hz, Ts):
+    Ts = positive("Ts", Ts)
+    f = np.asarray(f_hz, float)
+    for x in np.atleast_1d(f):
+        below_nyquist("f_hz", x, Ts)
+    return 2 * np.pi * f * Ts
+
+
+def two_tap(H, f_hz, Ts):
+    """(c0, c1) with c0 + c1 e^{-j w T} = H at w = 2 pi f_hz, eqs. (11)-(12).
+
+    c0 = Re H + Im H / tan(wT), c1 = -Im H / sin(wT).
+    """
+    wT = _omega_T(f_hz, Ts)
+    H = np.asarray(H, complex)
+    return H.real + H.imag / np.tan(wT), -H.imag / np.sin(wT)
+
+
+def ideal_compensator(Gu, Gd, f_hz, Ts):
+    """(d0, d1) of the 2-tap compensator (4) equal to -Gd/Gu at f_hz."""
+    H = -frequency_response(Gd, f_hz) / frequency_response(Gu, f_hz)
+    return two_tap(H, f_hz, Ts)
+
+
+def ratio(Gu, Gu_hat, f_hz):
+    """P = Gu/G^u at f_hz (8), complex."""
+    return frequency_response(Gu, f_hz) / frequency_response(Gu_hat, f_hz)
+
+
+def phase_ratio_deg(Gu, Gu_hat, f_hz, Ts):
+    """Angle of P = Gu/G^u [deg] at f_hz of the sampled (ZOH) models.
+
+    This is the angle the paper prints for cases A and B (-79.5 deg, 23.5 deg), which
+    its text calls the phase of G^u/Gu: the printed values belong to Gu/G^u.
+    """
+    _omega_T(f_hz, Ts)
+    for name, sys in (("Gu", Gu), ("Gu_hat", Gu_hat)):
+        if not np.isclose(float(sys.dt), Ts):
+            raise ValueError(f"{name} must be sampled with Ts={Ts:g}, got dt={sys.dt!r}")
+    return np.degrees(np.angle(ratio(Gu, Gu_hat, f_hz)))
+
+
+# --- convergence conditions (14)-(29) ---------------------------------------------------
+
+def mean_matrix(P, f_hz, Ts, mu, V):
+    """The averaged error matrix of (14): E[eps(k+1)] = E_mat E[eps(k)].
+
+    Entries 1 - mu V^2/2 {c0 + c1 cos wT}, -mu V^2/2 {c0 cos wT + c1 cos 2wT},
+    -mu V^2/2 {c0 cos wT + c1}, with (c0, c1) of P (11)-(12) and V the amplitude of v^.
+    """
+    mu, V = positive("mu", mu), positive("V", V)
+    c0, c1 = two_tap(P, f_hz, Ts)
+    wT = _omega_T(f_hz, Ts)
+    g = mu * V * V / 2
+    c, c2 = np.cos(wT), np.cos(2 * wT)
+    return np.array([[1 - g * (c0 + c1 * c), -g * (c0 * c + c1 * c2)],
+                     [-g * (c0 * c + c1), 1 - g * (c0 + c1 * c)]])
+
+
+def mean_spectral_radius(P, f_hz, Ts, mu, V):
+    """Largest |eigenvalue| of the averaged system (14): < 1 means mean convergence."""
+    return float(np.max(np.abs(np.linalg.eigvals(mean_matrix(P, f_hz, Ts, mu, V)))))
+
+
+def characteristic_coefficients(P, f_hz, Ts, mu, V, printed=False):
+    """(a1, a2) of the characteristic equation q^2 + a1 q + a2 = 0 of (14), eq. (15).
+
+    a1 = -2 + mu V^2 X and a2 = 1 - mu V^2 X + (mu^2 V^4 / 4) sin^2(wT) |P|^2, using
+    c0 + c1 cos wT = X and c0^2 + 2 c0 c1 cos wT + c1^2 = |P|^2.  The printed (15) lacks
+    the factor sin^2(wT) in a2 (``printed=True`` returns that form); (16)-(17) have it.
+    """
+    mu, V = positive("mu", mu), positive("V", V)
+    wT = _omega_T(f_hz, Ts)
+    X = float(np.real(P))
+    s2 = 1.0 if printed else np.sin(wT) ** 2
+    return -2 + mu * V * V * X, 1 - mu * V * V * X + mu**2 * V**4 / 4 * s2 * abs(P) ** 2
+
+
+def mean_condition_exact(P, f_hz, Ts, mu, V):
+    """Jury conditions of the averaged system (14) kept in full, (16) and (17).
+
+    A(-1) > 0 is (16); |a2| < 1 gives 0 < mu V^2 X and mu V^2 sin^2(wT)|P|^2 / 4 < X.  The
+    paper keeps only mu V^2 X / 2 < 1 (18); this function keeps every term.
+    """
+    a1, a2 = characteristic_coefficients(P, f_hz, Ts, mu, V)
+    return bool(1 + a1 + a2 > 0 and 1 - a1 + a2 > 0 and abs(a2) < 1)
+
+
+def mu_limit_mean_exact(P, f_hz, Ts, V):
+    """Largest mu for which the averaged system (14) is stable (from (16)-(17)), or 0."""
+    X = float(np.real(P))
+    if X <= 0:
+        return 0.0
+    s2P2 = np.sin(_omega_T(f_hz, Ts)) ** 2 * abs(P) ** 2
+    limit = 4 * X / (V * V * s2P2)                     # |a2| < 1
+    disc = X * X - s2P2
+    if disc > 0:                                      # (16) fails between its two roots
+        limit = min(limit, 4 * (X - np.sqrt(disc)) / (V * V * s2P2))
+    return float(limit)
+
+
+def mean_condition(P, mu, V):
+    """The paper's mean-convergence conditions (19)-(20): X = Re P > 0, 0 < mu < 2/(X V^2).
+
+    These drop a term of (17); see :func:`mean_condition_exact` for the full conditions.
+    """
+    X = np.real(P)
+    return bool(X > 0 and 0 < mu < 2 / (X * V * V))
+
+
+def mu_max_mean(P, V):
+    """Upper step-size limit of (20), 2/(X V^2) (inf-free: raises if X <= 0)."""
+    X = float(np.real(P))
+    if X <= 0:
+        raise ValueError(f"Re P must be > 0 for (20) to give a limit, got {X:g}")
+    return 2 / (X * V * V)
+
+
+def absolute_phase_condition(P, f_hz, Ts):
+    """The paper's absolute-convergence phase condition (26): -wT < angle P < wT."""
+    return bool(abs(np.angle(P)) < _omega_T(f_hz, Ts))
+
+
+def mu_max_absolute(P, V):
+    """Upper step-size limit of (27), 1/(2 X V^2)."""
+    return mu_max_mean(P, V) / 4
+
+
+def mu_max_normalised(P):
+    """Upper step-size limit (29) of the normalised algorithm (28), 1/X."""
+    X = float(np.real(P))
+    if X <= 0:
+        raise ValueError(f"Re P must be > 0 for (29) to give a limit, got {X:g}")
+    return 1 / X
+
+
+def q2(v, P, f_hz, Ts, mu):
+    """Non-unit eigenvalue q2 of I - mu x {P x^T} along a filtered reference v (22).
+
+    q2(k) = 1 - mu [c0 (v_k^2 + v_{k-1}^2) + c1 (v_k v_{k-1} + v_{k-1} v_{k-2})], k >= 2.
+    The paper calls q1 = 1 and q2 'singular values'; they are the eigenvalues of the
+    rank-one update.  For the normalised algorithm pass mu / (v_k^2 + v_{k-1}^2).
+    """
+    v = finite_array("v", v, ndim=1)
+    c0, c1 = two_tap(P, f_hz, Ts)
+    mu = np.asarray(mu, float)
+    if mu.ndim:
+        mu = mu[2:]
+    return 1 - mu * (c0 * (v[2:] ** 2 + v[1:-1] ** 2) + c1 * (v[2:] * v[1:-1] + v[1:-1] * v[:-2]))
+
+
+# --- simulation: plant, compensator and update in one compiled loop ----------------------
+
+@njit(cache=True)
+def _fxlms_kernel(Au, Bu, Cu, Du, d, v, yd, mu, w_init, w_true, start, sign, normalised,
+                  every, out_w, out_y, stats):
+    """One pass over every row: u = W^T [d_k, d_{k-1}], y = Gu u + yd, W += sign g x y.
+
+    stats[b] = (final |eps|, max |eps|, largest one-step relative growth of |eps| after
+    start while |eps| > 1e-9 |eps_0|, sum y^2 after start).
+    """
+    batch, n = d.shape
+    nu = Au.shape[0]
+    n_out = out_w.shape[1]
+    xu = np.empty(nu)
+    xn = np.empty(nu)
+    for b in range(batch):
+        for i in range(nu):
+            xu[i] = 0.0
+        w0 = w_init[b, 0]
+        w1 = w_init[b, 1]
+        d_prev = 0.0
+        v_prev = 0.0
+        e0 = w_true[b, 0] - w0
+        e1 = w_true[b, 1] - w1
+        norm = np.sqrt(e0 * e0 + e1 * e1)
+        floor = 1e-9 * norm      # below this |eps| is rounding noise, its growth meaningless
+        max_norm = norm
+        growth = -np.inf
+        energy = 0.0
+        j = 0
+        for k in range(n):
+            dk = d[b, k]
+            vk = v[b, k]
+            u = w0 * dk + w1 * d_prev
+            y = Du * u + yd[b, k]
+            for i in range(nu):
+                y += Cu[i] * xu[i]
+            if k >= start:
+                g = mu[b]
+                if normalised:
+                    g = g / (vk * vk + v_prev * v_prev + 1e-300)
+                w0 += sign * g * vk * y
+                w1 += sign * g * v_prev * y
+                e0 = w_true[b, 0] - w0
+                e1 = w_true[b, 1] - w1
+                new_norm = np.sqrt(e0 * e0 + e1 * e1)
+                if norm > floor:
+                    r = new_norm / norm - 1.0
+                    if r > growth:
+                        growth = r
+                norm = new_norm
+                if norm > max_norm:
+                    max_norm = norm
+                energy += y * y
+            for i in range(nu):
+                acc = Bu[i] * u
+                for m in range(nu):
+                    acc += Au[i, m] * xu[m]
+                xn[i] = acc
+            for i in range(nu):
+                xu[i] = xn[i]
+            d_prev = dk
+            v_prev = vk
+            if (k + 1) % every == 0 and j < n_out:
+                out_w[b, j, 0] = w0
+                out_w[b, j, 1] = w1
+                out_y[b, j] = y
+                j += 1
+        stats[b, 0] = norm
+        stats[b, 1] = max_norm
+        stats[b, 2] = growth
+        stats[b, 3] = energy
+
+
+def simulate(Gu, Gd, d, v, mu, *, w_init=(0.0, 0.0), w_true=(0.0, 0.0), start=0,
+             normalised=False, update_sign=-1, noise=None, every=1, keep=True):
+    """Run FXLMS (5) or normalised FXLMS (28) on the plant (1) with u = W^T xi.
+
+    Parameters
+    ----------
+    Gu, Gd : discrete ``control.StateSpace``
+        Plant from u and from d to y (same dt).
+    d : array (n,) or (batch, n)
+        Measured disturbance (the reference xi of Fig. 1).
+    v : array like ``d``
+        The reference filtered by G^u, v = G^u d (computed once, outside the loop).
+    mu : float or array (batch,)
+        Step size(s), > 0.
+    w_init, w_true : (2,) or (batch, 2)
+        Initial taps and the taps W of (4) against which eps = W - W^ is measured.
+    start : int
+        Adaptation starts at this sample (let the filters reach steady state first).
+    update_sign : -1 or +1
+        -1 is this book's convention (see the module docstring); +1 the printed one.
+    noise : array like ``d`` or None
+        Added to y (measurement noise).
+    every : int
+        Keep every ``every``-th sample of the trajectories.
+    keep : bool
+        If False, return only the final taps and the statistics.
+
+    Returns
+    -------
+    dict with 'w' (..., n_out, 2), 'y' (..., n_out), 'w_final' (..., 2) and 'stats'
+    (..., 4): final |eps|, max |eps|, largest one-step relative growth of |eps|,
+    sum of y^2 after ``start``.
+    """
+    d = finite_array("d", d, ndim=(1, 2))
+    v = finite_array("v", v, ndim=(1, 2))
+    if v.shape != d.shape:
+        raise ValueError(f"v must have the shape of d {d.shape}, got {v.shape}")
+    single = d.ndim == 1
+    d2, v2 = np.atleast_2d(d), np.atleast_2d(v)
+    batch, n = d2.shape
+    mu_arr = np.broadcast_to(np.asarray(mu, float), (batch,)).copy()
+    if np.any(~np.isfinite(mu_arr)) or np.any(mu_arr <= 0):
+        raise ValueError(f"mu must be > 0, got {mu!r}")
+    if update_sign not in (-1, 1):
+        raise ValueError(f"update_sign must be -1 or +1, got {update_sign!r}")
+    every = int(every)
+    if every < 1:
+        raise ValueError(f"every must be an integer >= 1, got {every!r}")
+    if not np.isclose(float(Gu.dt), float(Gd.dt)):
+        raise ValueError(f"Gu and Gd must share one sampling period, got {Gu.dt} and {Gd.dt}")
+    yd = disturbance_output(Gd, d2)
+    if noise is not None:
+        noise = finite_array("noise", noise, ndim=(1, 2))
+        if noise.shape != d.shape:
+            raise ValueError(f"noise must have the shape of d {d.shape}, got {noise.shape}")
+        yd = yd + np.atleast_2d(noise)
+    w0 = np.ascontiguousarray(np.broadcast_to(np.asarray(w_init, float), (batch, 2)))
+    wt = np.ascontiguousarray(np.broadcast_to(np.asarray(w_true, float), (batch, 2)))
+    Au, Bu, Cu, Du = ss_arrays(Gu)
+    n_out = n // every if keep else 0
+    out_w = np.empty((batch, n_out, 2))
+    out_y = np.empty((batch, n_out))
+    stats = np.empty((batch, 4))
+    with np.errstate(over="ignore", invalid="ignore"):
+        _fxlms_kernel(Au, Bu, Cu, Du, np.ascontiguousarray(d2), np.ascontiguousarray(v2),
+                      np.ascontiguousarray(yd), mu_arr, w0, wt, int(start), float(update_sign),
+                      bool(normalised), every, out_w, out_y, stats)
+    w_final = out_w[:, -1, :] if n_out else None
+    result = {"w": out_w, "y": out_y, "stats": stats, "w_final": w_final}
+    if single:
+        result = {k: (None if val is None else val[0]) for k, val in result.items()}
+    return result
+
+
+def disturbance_output(Gd, d):
+    """Gd d along the last axis (LTI, independent of the adaptation), from zero state."""
+    b, a = _tf_coefficients(Gd)
+    return signal.lfilter(b, a, np.atleast_2d(d), axis=-1)
+
+
+def filtered_reference(Gu_hat, d):
+    """v^ = G^u d (Fig. 1), along the last axis, from zero state."""
+    b, a = _tf_coefficients(Gu_hat)
+    out = signal.lfilter(b, a, np.atleast_2d(finite_array("d", d, ndim=(1, 2))), axis=-1)
+    return out[0] if np.ndim(d) == 1 else out
+
+
+def _tf_coefficients(sys):
+    tf = control.tf(control.ss(sys))
+    num = np.asarray(tf.num[0][0], float)
+    den = np.asarray(tf.den[0][0], float)
+    n = len(den)
+    num = np.concatenate([np.zeros(n - len(num)), num])
+    return num / den[0], den / den[0]
+
+
+def tone(f_hz, Ts, n, phase=0.0, amplitude=1.0):
+    """Harmonic disturbance d(k) = amplitude cos(2 pi f k Ts + phase)."""
+    _omega_T(f_hz, Ts)
+    return amplitude * np.cos(2 * np.pi * f_hz * Ts * np.arange(int(n)) + phase)
+
+
+def chirp(f0_hz, f1_hz, duration_s, Ts):
+    """Linear chirp cos(phase(t)) from f0 to f1 over duration_s, and its frequency track."""
+    t = np.arange(int(round(duration_s / positive("Ts", Ts)))) * Ts
+    f = f0_hz + (f1_hz - f0_hz) * t / duration_s
+    phase = 2 * np.pi * (f0_hz * t + 0.5 * (f1_hz - f0_hz) * t * t / duration_s)
+    return np.cos(phase), f
+
+
+def transition_matrix(Gu, d, v, mu, *, normalised=False, update_sign=-1):
+    """Exact one-pass transition of the homogeneous FXLMS loop along given d and v.
+
+    With z = [W^, Gu state], one sample maps z(k+1) = M(k) z(k),
+    M(k) = [[I + s g x Du xi^T, s g x Cu], [Bu xi^T, Au]] with xi = [d_k, d_{k-1}],
+    x = [v_k, v_{k-1}], g = mu (or mu / x^T x).  Over one period of a periodic
+    reference the product's spectral radius decides stability exactly (Floquet), no
+    averaging involved.  ``d`` and ``v`` must include one sample before the window.
+    """
+    d = finite_array("d", d, ndim=1)
+    v = finite_array("v", v, ndim=1)
+    Au, Bu, Cu, Du = ss_arrays(Gu)
+    nu = Au.shape[0]
+    Phi = np.eye(2 + nu)
+    for k in range(1, d.size):
+        xi = np.array([d[k], d[k - 1]])
+        x = np.array([v[k], v[k - 1]])
+        g = mu / (x @ x) if normalised else mu
+        M = np.zeros((2 + nu, 2 + nu))
+        M[:2, :2] = np.eye(2) + update_sign * g * Du * np.outer(x, xi)
+        M[:2, 2:] = update_sign * g * np.outer(x, Cu)
+        M[2:, :2] = np.outer(Bu, xi)
+        M[2:, 2:] = Au
+        Phi = M @ Phi
+    return Phi
+
+
+def floquet_radius(Gu, Gu_hat, f_hz, Ts, mu, *, normalised=False, update_sign=-1, phase=0.3):
+    """Per-sample spectral radius of the exact FXLMS loop for a tone at f_hz.
+
+    Requires f_hz Ts rational with a period of at most 600 samples; the reference and
+    its filtered version are taken in steady state.  < 1 means the adaptation
+    converges (exactly, for the noise-free tone), > 1 that it diverges.
+    """
+    from fractions import Fraction
+    period = Fraction(float(f_hz) * float(Ts)).limit_denominator(600).denominator
+    k = np.arange(-1, period)
+    d = np.cos(2 * np.pi * f_hz * Ts * k + phase)
+    G = frequency_response(Gu_hat, f_hz)
+    v = np.abs(G) * np.cos(2 * np.pi * f_hz * Ts * k + phase + np.angle(G))
+    Phi = transition_matrix(Gu, d, v, mu, normalised=normalised, update_sign=update_sign)
+    return float(np.max(np.abs(np.linalg.eigvals(Phi))) ** (1.0 / period))
+
+
+# --- fitting a compensator to tracked frequency-response points --------------------------
+
+def fit_fir(f_hz, H, order, Ts):
+    """Least-squares FIR h_0..h_order with sum h_m e^{-j m w T} ~ H(f) (complex LS)."""
+    wT = _omega_T(f_hz, Ts)
+    order = int(order)
+    if order < 0:
+        raise ValueError(f"order must be >= 0, got {order}")
+    E = np.exp(-1j * np.outer(wT, np.arange(order + 1)))
+    A = np.vstack([E.real, E.imag])
+    rhs = np.concatenate([np.real(H), np.imag(H)])
+    h, *_ = np.linalg.lstsq(A, rhs, rcond=None)
+    return h
+
+
+def fit_iir(f_hz, H, nb, na, Ts, iterations=10):
+    """IIR B(z^-1)/A(z^-1) fitted to H(f) by iterated linearised least squares.
+
+    Levy's linearisation B - H A ~ 0 with a[0] = 1, re-weighted by 1/|A| (Steiglitz-
+    McBride style).  Returns (b, a) in powers of z^-1.
+    """
+    wT = _omega_T(f_hz, Ts)
+    H = np.asarray(H, complex)
+    Eb = np.exp(-1j * np.outer(wT, np.arange(nb + 1)))
+    Ea = np.exp(-1j * np.outer(wT, np.arange(1, na + 1)))
+    weight = np.ones_like(wT)
+    for _ in range(int(iterations)):
+        M = np.hstack([Eb, -H[:, None] * Ea]) * weight[:, None]
+        rhs = H * weight
+        sol, *_ = np.linalg.lstsq(np.vstack([M.real, M.imag]),
+                                  np.concatenate([rhs.real, rhs.imag]), rcond=None)
+        b, a = sol[: nb + 1], np.concatenate([[1.0], sol[nb + 1:]])
+        weight = 1 / np.abs(np.polyval(a[::-1], np.exp(-1j * wT)))
+    return b, a
+
+
+def response(b, a, f_hz, Ts):
+    """Frequency response of (b, a) in powers of z^-1 at f_hz."""
+    zinv = np.exp(-1j * _omega_T(f_hz, Ts))
+    return np.polyval(np.asarray(b, float)[::-1], zinv) / np.polyval(np.asarray(a, float)[::-1], zinv)

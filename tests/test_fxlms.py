@@ -1,0 +1,188 @@
+"""FXLMS disturbance compensation, M. S. Kang (2003), eqs. (1)-(29)."""
+
+import numpy as np
+import pytest
+
+from adaptive_servo import fxlms, paper
+
+T = 1.0 / paper.FX_SAMPLING_HZ
+F = paper.FX_DISTURBANCE_HZ
+
+
+@pytest.fixture(scope="module")
+def models():
+    Gu, Gd = fxlms.plant()
+    return Gu, Gd, fxlms.filter_model(0.1, 100.0), fxlms.filter_model(0.5, 40.0)
+
+
+def test_two_tap_compensator_equals_minus_gd_over_gu(models):
+    Gu, Gd, _, _ = models
+    for f in (5.0, 48.0, 120.0, 250.0):
+        d0, d1 = fxlms.ideal_compensator(Gu, Gd, f, T)
+        H = -fxlms.frequency_response(Gd, f) / fxlms.frequency_response(Gu, f)
+        assert abs(d0 + d1 * np.exp(-2j * np.pi * f * T) - H) < 1e-12 * abs(H)
+
+
+def test_c0_c1_reproduce_P(models):
+    Gu, _, GA, GB = models
+    for G in (GA, GB):
+        P = fxlms.ratio(Gu, G, F)
+        c0, c1 = fxlms.two_tap(P, F, T)
+        assert abs(c0 + c1 * np.exp(-2j * np.pi * F * T) - P) < 1e-12
+
+
+def test_printed_case_angles_are_those_of_gu_over_gu_hat(models):
+    Gu, _, GA, GB = models
+    assert fxlms.phase_ratio_deg(Gu, GA, F, T) == pytest.approx(-79.5, abs=0.05)
+    assert fxlms.phase_ratio_deg(Gu, GB, F, T) == pytest.approx(23.5, abs=0.05)
+    assert fxlms.phase_ratio_deg(GB, Gu, F, T) == pytest.approx(-23.5, abs=0.05)
+
+
+def test_mean_matrix_eigenvalues_match_corrected_characteristic_equation_15():
+    P, mu, V = 0.8 + 0.3j, 0.2, 0.9
+    E = fxlms.mean_matrix(P, F, T, mu, V)
+    eig = np.sort_complex(np.linalg.eigvals(E))
+    a1, a2 = fxlms.characteristic_coefficients(P, F, T, mu, V)
+    assert np.allclose(eig, np.sort_complex(np.roots([1, a1, a2])), atol=1e-12)
+    # the printed (15), with c0^2 + 2 c0 c1 cos + c1^2 and no sin^2(wT), is not it
+    c0, c1 = fxlms.two_tap(P, F, T)
+    wT = 2 * np.pi * F * T
+    a2_printed = 1 - mu * V**2 * (c0 + c1 * np.cos(wT)) + mu**2 * V**4 / 4 * (c0**2 + 2 * c0 * c1 * np.cos(wT) + c1**2)
+    assert a2_printed == pytest.approx(fxlms.characteristic_coefficients(P, F, T, mu, V, printed=True)[1], rel=1e-12)
+    assert not np.allclose(eig, np.sort_complex(np.roots([1, a1, a2_printed])), atol=1e-6)
+
+
+def test_exact_mean_conditions_agree_with_eigenvalues_everywhere():
+    rng = np.random.default_rng(2)
+    for _ in range(400):
+        P = rng.uniform(0.1, 2) * np.exp(1j * rng.uniform(-np.pi, np.pi))
+        mu, V = rng.uniform(0.01, 20), rng.uniform(0.2, 2)
+        rho = fxlms.mean_spectral_radius(P, F, T, mu, V)
+        if abs(rho - 1) > 1e-9:
+            assert fxlms.mean_condition_exact(P, F, T, mu, V) == (rho < 1)
+            assert (mu < fxlms.mu_limit_mean_exact(P, F, T, V)) == (rho < 1)
+
+
+def test_mean_condition_agrees_with_eigenvalues_for_small_steps():
+    """(19): for small mu the averaged system converges exactly when Re P > 0."""
+    for ang in np.linspace(-175, 175, 36):          # steps of 10 deg, never on +-90
+        P = 0.9 * np.exp(1j * np.radians(ang))
+        rho = fxlms.mean_spectral_radius(P, F, T, 1e-3, 1.0)
+        assert (rho < 1) == (P.real > 0)
+
+
+def test_q2_is_eigenvalue_of_the_rank_one_update(models):
+    Gu, _, _, GB = models
+    P = fxlms.ratio(Gu, GB, F)
+    c0, c1 = fxlms.two_tap(P, F, T)
+    v = np.cos(2 * np.pi * F * T * np.arange(40) + 0.4)
+    mu = 0.3
+    q = fxlms.q2(v, P, F, T, mu)
+    for k in range(2, 40):
+        x = np.array([v[k], v[k - 1]])
+        px = c0 * x + c1 * np.array([v[k - 1], v[k - 2]])
+        ev = np.linalg.eigvals(np.eye(2) - mu * np.outer(x, px))
+        assert np.min(np.abs(ev - q[k - 2])) < 1e-12 and np.min(np.abs(ev - 1)) < 1e-12
+
+
+def test_simulation_follows_error_dynamics_9_for_small_steps(models):
+    """eps(k+1) = [I - mu x {P x^T}] eps(k) with P x^T from (10), against the full loop."""
+    Gu, Gd, _, GB = models
+    W = np.array(fxlms.ideal_compensator(Gu, Gd, F, T))
+    n, start, mu = 3000, 600, 0.02
+    d = fxlms.tone(F, T, n)
+    v = fxlms.filtered_reference(GB, d)
+    sim = fxlms.simulate(Gu, Gd, d, v, mu, w_true=W, start=start)
+    eps_sim = W - sim["w"][:, :]
+    P = fxlms.ratio(Gu, GB, F)
+    c0, c1 = fxlms.two_tap(P, F, T)
+    eps = W.copy()
+    traj = []
+    for k in range(n):
+        if k >= start:
+            x = np.array([v[k], v[k - 1]])
+            px = c0 * x + c1 * np.array([v[k - 1], v[k - 2]])
+            eps = eps - mu * x * (px @ eps)
+        traj.append(eps.copy())
+    traj = np.array(traj)
+    assert np.max(np.abs(traj - eps_sim)) < 0.02 * np.max(np.abs(eps_sim))
+
+
+def test_kernel_matches_plain_python_loop(models):
+    Gu, Gd, _, GB = models
+    rng = np.random.default_rng(0)
+    d = rng.standard_normal(500)
+    v = fxlms.filtered_reference(GB, d)
+    noise = 0.01 * rng.standard_normal(500)
+    got = fxlms.simulate(Gu, Gd, d, v, 0.05, w_init=(0.1, -0.2), noise=noise)
+    A, B, C = np.asarray(Gu.A), np.asarray(Gu.B)[:, 0], np.asarray(Gu.C)[0]
+    yd = fxlms.disturbance_output(Gd, d)[0] + noise
+    x = np.zeros(2)
+    w = np.array([0.1, -0.2])
+    ws = []
+    for k in range(500):
+        u = w[0] * d[k] + w[1] * (d[k - 1] if k else 0.0)
+        y = C @ x + yd[k]
+        w = w - 0.05 * np.array([v[k], v[k - 1] if k else 0.0]) * y
+        x = A @ x + B * u
+        ws.append(w.copy())
+    assert np.max(np.abs(got["w"] - np.array(ws))) < 1e-12
+
+
+def test_batch_equals_single(models):
+    Gu, Gd, GA, GB = models
+    d = fxlms.tone(F, T, 800)
+    v = np.vstack([fxlms.filtered_reference(G, d) for G in (GA, GB)])
+    mus = np.array([0.05, 0.3])
+    batch = fxlms.simulate(Gu, Gd, np.vstack([d, d]), v, mus)
+    for i in range(2):
+        single = fxlms.simulate(Gu, Gd, d, v[i], mus[i])
+        assert np.max(np.abs(batch["w"][i] - single["w"])) < 1e-12
+
+
+def test_printed_sign_diverges_and_ours_converges(models):
+    Gu, Gd, _, GB = models
+    W = np.array(fxlms.ideal_compensator(Gu, Gd, F, T))
+    d = fxlms.tone(F, T, 2400)
+    v = fxlms.filtered_reference(GB, d)
+    ours = fxlms.simulate(Gu, Gd, d, v, 0.3, w_true=W, start=300, keep=False)
+    printed = fxlms.simulate(Gu, Gd, d, v, 0.3, w_true=W, start=300, keep=False, update_sign=+1)
+    assert ours["stats"][0] < 1e-6 and not printed["stats"][0] < 1e3
+
+
+def test_floquet_radius_separates_converging_and_diverging_runs(models):
+    Gu, Gd, GA, _ = models
+    W = np.array(fxlms.ideal_compensator(Gu, Gd, F, T))
+    d = fxlms.tone(F, T, 6000, phase=0.3)
+    v = fxlms.filtered_reference(GA, d)
+    for mu in (0.1, 0.4):
+        rho = fxlms.floquet_radius(Gu, GA, F, T, mu)
+        final = fxlms.simulate(Gu, Gd, d, v, mu, w_true=W, start=600, keep=False)["stats"][0]
+        assert (rho < 1) == (final < 1e-3)
+
+
+def test_fits_recover_known_filters():
+    f = np.linspace(1, 40, 60)
+    h = np.array([0.3, -0.2, 0.1, 0.05])
+    H = fxlms.response(h, [1.0], f, T)
+    assert np.allclose(fxlms.fit_fir(f, H, 3, T), h, atol=1e-10)
+    b, a = np.array([0.2, 0.1]), np.array([1.0, -0.5])
+    bb, aa = fxlms.fit_iir(f, fxlms.response(b, a, f, T), 1, 1, T)
+    assert np.allclose(bb, b, atol=1e-8) and np.allclose(aa, a, atol=1e-8)
+
+
+@pytest.mark.parametrize("call, fragment", [
+    (lambda m: fxlms.simulate(m[0], m[1], np.ones(10), np.ones(10), 0.0), "mu must be > 0"),
+    (lambda m: fxlms.simulate(m[0], m[1], np.ones(10), np.ones(10), -0.1), "mu must be > 0"),
+    (lambda m: fxlms.simulate(m[0], m[1], np.ones(10), np.ones(9), 0.1), "v must have the shape of d"),
+    (lambda m: fxlms.simulate(m[0], m[1], np.ones(10), np.ones(10), 0.1, update_sign=2), "update_sign"),
+    (lambda m: fxlms.ideal_compensator(m[0], m[1], 300.0, T), "f_hz must lie in \\(0, 300\\)"),
+    (lambda m: fxlms.two_tap(1.0, 400.0, T), "f_hz must lie in"),
+    (lambda m: fxlms.mean_matrix(1.0, 48.0, T, 0.0, 1.0), "mu must be > 0"),
+    (lambda m: fxlms.mu_max_mean(-1 + 1j, 1.0), "Re P must be > 0"),
+    (lambda m: fxlms.phase_ratio_deg(m[0], m[2], 48.0, 1e-3), "Gu must be sampled with Ts"),
+    (lambda m: fxlms.second_order(0.0, 50.0), "zeta must be > 0"),
+])
+def test_bad_input_raises(models, call, fragment):
+    with pytest.raises(ValueError, match=fragment):
+        call(models)
