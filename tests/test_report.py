@@ -38,3 +38,9 @@ def test_markdown_lists_every_row():
     rows = [report.Comparison("a", "s", 1.0, 1.0, 0.1), report.Comparison("b", "s", 2.0, 2.0, 0.1)]
     text = report.markdown(rows)
     assert text.count("\n") == 4 and "| a |" in text and "| b |" in text
+
+
+def test_pipes_in_cells_are_escaped():
+    text = report.markdown([report.Comparison("|H| at fc", "eq. (12)", 1.0, 1.0, 0.1, why="|a| < 1")])
+    row = text.splitlines()[2]
+    assert row.count("|") - row.count("\\|") == 9

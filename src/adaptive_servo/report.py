@@ -65,13 +65,18 @@ def _fmt(x):
     return f"{x:.4g}" if abs(x) >= 1e-3 or x == 0 else f"{x:.3e}"
 
 
+def escape(text):
+    """Escape the column separator so |x| inside a cell does not split the table."""
+    return str(text).replace("|", "\\|")
+
+
 def markdown(rows):
     """The comparison rows as a Markdown table (quantity, source, paper, book, ...)."""
     head = ("| quantity | source | paper | this book | difference | tolerance | verdict | why |\n"
             "|---|---|---|---|---|---|---|---|\n")
     body = "".join(
-        f"| {r.quantity} | {r.source} | {_fmt(r.printed)} {r.unit} | {_fmt(r.ours)} {r.unit} "
-        f"| {_fmt(r.difference)} | {r.tolerance_text} | {r.verdict} | {r.why} |\n"
+        f"| {escape(r.quantity)} | {escape(r.source)} | {_fmt(r.printed)} {r.unit} | {_fmt(r.ours)} {r.unit} "
+        f"| {_fmt(r.difference)} | {r.tolerance_text} | {r.verdict} | {escape(r.why)} |\n"
         for r in rows)
     return head + body
 
