@@ -435,6 +435,76 @@ def floquet_radius(Gu, Gu_hat, f_hz, Ts, mu, *, normalised=False, update_sign=-1
     return float(np.max(np.abs(np.linalg.eigvals(Phi))) ** (1.0 / period))
 
 
+def model_for_ratio(Gu, P, f_hz, Ts):
+    """A 2-tap FIR model G^u = g0 + g1 q^-1 with Gu/G^u = P exactly at f_hz.
+
+    Lets a study place P anywhere in the complex plane without designing a plant model;
+    only the value at the excitation frequency matters for a pure tone.
+    """
+    return two_tap(frequency_response(Gu, f_hz) / complex(P), f_hz, Ts)
+
+
+CONVERGES_MONOTONICALLY, CONVERGES_WITH_GROWTH, UNDECIDED, DIVERGES = 0, 1, 2, 3
+"""Classes of a simulated run used by :func:`convergence_map`."""
+
+
+def classify(stats, growth_tol=1e-3, converged=0.1):
+    """Class of each run from :func:`simulate` statistics, relative to |eps(0)| = 1.
+
+    Converged: final |eps| < ``converged``; monotone if no step grew |eps| by more than
+    ``growth_tol`` (relative).  Diverged: final |eps| > 1 or not finite.  Otherwise
+    undecided (too slow to tell within the record).
+    """
+    final, growth = stats[..., 0], stats[..., 2]
+    out = np.full(final.shape, UNDECIDED)
+    conv = np.isfinite(final) & (final < converged)
+    out[conv & (growth <= growth_tol)] = CONVERGES_MONOTONICALLY
+    out[conv & (growth > growth_tol)] = CONVERGES_WITH_GROWTH
+    out[~np.isfinite(final) | (final > 1.0)] = DIVERGES
+    return out
+
+
+def convergence_map(Gu, Gd, f_hz, Ts, phases_deg, mu_v2, *, magnitude=1.0, seeds=8,
+                    n=2000, start=200, normalised=False):
+    """Simulate FXLMS over a grid of angle P (deg) and mu V^2, several seeds each.
+
+    Each seed draws the disturbance phase and the direction of the initial error
+    (|eps(0)| = 1).  Returns a dict with 'cls' (n_phase, n_mu, seeds) classes,
+    'stats', the grid, 'V' and the exact per-sample Floquet radius 'rho' (n_phase, n_mu).
+    For ``normalised=True`` the step size axis is mu itself (28) rather than mu V^2.
+    """
+    phases = np.asarray(phases_deg, float)
+    mus = np.asarray(mu_v2, float)
+    rng = np.random.default_rng(0)
+    W = np.array(ideal_compensator(Gu, Gd, f_hz, Ts))
+    V = float(magnitude and abs(frequency_response(Gu, f_hz)) / magnitude)
+    rows_d, rows_v, rows_mu, rows_w0 = [], [], [], []
+    rho = np.empty((phases.size, mus.size))
+    for i, ang in enumerate(phases):
+        P = magnitude * np.exp(1j * np.radians(ang))
+        g = model_for_ratio(Gu, P, f_hz, Ts)
+        model = control.ss(control.tf(list(g), [1.0, 0.0], Ts))
+        for j, m in enumerate(mus):
+            mu = m if normalised else m / V**2
+            rho[i, j] = floquet_radius(Gu, model, f_hz, Ts, mu, normalised=normalised)
+        for _ in range(seeds):
+            d = tone(f_hz, Ts, n, phase=rng.uniform(0, 2 * np.pi))
+            v = signal.lfilter(g, [1.0], d)
+            ang0 = rng.uniform(0, 2 * np.pi)
+            w0 = W - np.array([np.cos(ang0), np.sin(ang0)])
+            for m in mus:
+                rows_d.append(d)
+                rows_v.append(v)
+                rows_mu.append(m if normalised else m / V**2)
+                rows_w0.append(w0)
+    res = simulate(Gu, Gd, np.array(rows_d), np.array(rows_v), np.array(rows_mu),
+                   w_init=np.array(rows_w0), w_true=W, start=start, normalised=normalised,
+                   keep=False)
+    stats = res["stats"].reshape(phases.size, seeds, mus.size, 4).transpose(0, 2, 1, 3)
+    return {"cls": classify(stats), "stats": stats, "phases_deg": phases, "mu_v2": mus,
+            "V": V, "rho": rho, "W": W}
+
+
 # --- fitting a compensator to tracked frequency-response points --------------------------
 
 def fit_fir(f_hz, H, order, Ts):
