@@ -10,3 +10,10 @@ parts:
       - file: book/lms_convergence
       - file: book/theorem1
       - file: book/adaptive_notch
+  - caption: "Part II: disturbance compensation by FXLMS (Kang)"
+    chapters:
+      - file: book/fxlms_setup
+      - file: book/fxlms_theory
+      - file: book/fxlms_cases
+      - file: book/fxlms_normalised
+      - file: book/fxlms_chirp

@@ -186,3 +186,13 @@ def test_fits_recover_known_filters():
 def test_bad_input_raises(models, call, fragment):
     with pytest.raises(ValueError, match=fragment):
         call(models)
+
+
+def test_ideal_filter_cancels_a_random_disturbance(models):
+    Gu, Gd, _, _ = models
+    from scipy import signal
+    rng = np.random.default_rng(1)
+    d = rng.standard_normal(3000)
+    b, a = fxlms.ideal_filter(Gu, Gd)
+    y = fxlms.disturbance_output(Gd, d)[0] + signal.lfilter(*fxlms.tf_coefficients(Gu), signal.lfilter(b, a, d))
+    assert np.max(np.abs(y)) < 1e-10 * np.max(np.abs(fxlms.disturbance_output(Gd, d)))

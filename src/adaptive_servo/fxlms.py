@@ -357,23 +357,44 @@ def simulate(Gu, Gd, d, v, mu, *, w_init=(0.0, 0.0), w_true=(0.0, 0.0), start=0,
 
 def disturbance_output(Gd, d):
     """Gd d along the last axis (LTI, independent of the adaptation), from zero state."""
-    b, a = _tf_coefficients(Gd)
+    b, a = tf_coefficients(Gd)
     return signal.lfilter(b, a, np.atleast_2d(d), axis=-1)
 
 
 def filtered_reference(Gu_hat, d):
     """v^ = G^u d (Fig. 1), along the last axis, from zero state."""
-    b, a = _tf_coefficients(Gu_hat)
+    b, a = tf_coefficients(Gu_hat)
     out = signal.lfilter(b, a, np.atleast_2d(finite_array("d", d, ndim=(1, 2))), axis=-1)
     return out[0] if np.ndim(d) == 1 else out
 
 
-def _tf_coefficients(sys):
+def tf_coefficients(sys):
+    """(b, a) of a discrete SISO system in powers of z^-1 (a[0] = 1, b padded to len(a))."""
     tf = control.tf(control.ss(sys))
     num = np.asarray(tf.num[0][0], float)
     den = np.asarray(tf.den[0][0], float)
     n = len(den)
     num = np.concatenate([np.zeros(n - len(num)), num])
+    return num / den[0], den / den[0]
+
+
+def ideal_filter(Gu, Gd):
+    """The ideal compensator -Gd/Gu of (3) as (b, a) in powers of z^-1.
+
+    Stable when Gu has no zeros outside the unit circle (true for the plant of section 4:
+    its ZOH zero is at -0.78); the non-minimum-phase zero of Gd becomes a zero of the
+    compensator, which is harmless.
+    """
+    b_u, a_u = tf_coefficients(Gu)
+    b_d, a_d = tf_coefficients(Gd)
+    num = -np.convolve(b_d, a_u)
+    den = np.convolve(a_d, b_u)
+    lead = 0
+    while lead < len(den) - 1 and den[lead] == 0 and num[lead] == 0:
+        lead += 1
+    num, den = num[lead:], den[lead:]
+    if np.any(np.abs(np.roots(den)) >= 1):
+        raise ValueError("-Gd/Gu is unstable: Gu has a zero on or outside the unit circle")
     return num / den[0], den / den[0]
 
 
