@@ -38,6 +38,9 @@ strip: $(STAMP)
 clean:
 	rm -rf _build .pytest_cache
 
-# Timing figures (printed, never asserted).
+# Timing figures (printed, never asserted): kernels against Python, padasip and C,
+# then the book and `make test`, chapter by chapter.
 bench: $(STAMP)
+	$(BIN)/python -m pip install --quiet -e '.[book,bench]'
+	$(BIN)/python benchmarks/bench_kernels.py
 	$(BIN)/python benchmarks/time_chapters.py

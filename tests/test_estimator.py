@@ -45,6 +45,19 @@ def test_lms_batch_equals_single_runs(tones_signal):
         assert np.max(np.abs(out - lms_reference(row, 5e-5))) < 1e-12
 
 
+@pytest.mark.parametrize("rows", [8, 13, 21])
+def test_lms_tiled_batch_path_equals_plain_loop(rows):
+    """Batches of 8 or more rows run the tiled kernel; incomplete tiles included."""
+    rng = np.random.default_rng(rows)
+    x = rng.standard_normal((rows, 1300))
+    got = est.lms(x, 2e-3, lam0=-0.3)
+    final = est.lms(x, 2e-3, lam0=-0.3, final_only=True)
+    for b in range(rows):
+        ref = lms_reference(x[b], 2e-3, -0.3)
+        assert np.max(np.abs(got[b] - ref)) < 1e-12
+        assert abs(final[b] - ref[-1]) < 1e-12
+
+
 def test_lms_decimated_and_final_only_views(tones_signal):
     full = est.lms(tones_signal, 1e-4)
     every = est.lms(tones_signal, 1e-4, every=7)
@@ -131,3 +144,29 @@ def test_bad_input_raises(call, fragment):
 def test_lms_rejects_non_numeric():
     with pytest.raises(TypeError, match="x must be a real numeric array"):
         est.lms(np.array(["a", "b", "c"]), 1e-5)
+
+
+def test_lms_out_argument_is_filled_and_checked(tones_signal):
+    out = np.empty(tones_signal.size)
+    got = est.lms(tones_signal, 1e-4, out=out)
+    assert np.array_equal(out, est.lms(tones_signal, 1e-4)) and np.shares_memory(got, out)
+    with pytest.raises(ValueError, match="out must be a C-contiguous float64 array of shape"):
+        est.lms(tones_signal, 1e-4, out=np.empty(5))
+
+
+@pytest.mark.parametrize("rows", [1, 9])
+@pytest.mark.parametrize("where", [0, 5, -1])
+def test_non_finite_sample_anywhere_is_rejected(rows, where):
+    """Both kernels fold the NaN/inf check into their pass; first, middle, last sample."""
+    x = np.ones((rows, 50))
+    x[-1, where] = np.nan if where else np.inf
+    with pytest.raises(ValueError, match="x must contain only finite values"):
+        est.lms(x if rows > 1 else x[0], 1e-5)
+
+
+@pytest.mark.parametrize("rows", [1, 9])
+def test_warning_uses_the_largest_sample_including_the_ends(rows):
+    x = np.ones((rows, 50))
+    x[-1, -1] = 100.0            # gamma = 1e4 sits in the last sample
+    with pytest.warns(est.StepSizeWarning):
+        est.lms(x if rows > 1 else x[0], 2e-4)

@@ -46,15 +46,19 @@ def below_nyquist(name, f_hz, Ts):
     return in_range(name, f_hz, 0.0, nyquist, low_open=True, high_open=True)
 
 
-def finite_array(name, values, *, ndim=None):
-    """Float array with no NaN/inf; optionally of a given number of dimensions."""
+def finite_array(name, values, *, ndim=None, check_finite=True):
+    """Float array with no NaN/inf; optionally of a given number of dimensions.
+
+    ``check_finite=False`` leaves the NaN/inf scan to the caller (the compiled kernels
+    fold it into their own pass over the data).
+    """
     arr = np.asarray(values)
     if arr.dtype.kind not in "biuf":
         raise TypeError(f"{name} must be a real numeric array, got dtype {arr.dtype}")
-    arr = arr.astype(float)
+    arr = arr.astype(float, copy=False)
     if ndim is not None and arr.ndim not in np.atleast_1d(ndim):
         raise ValueError(f"{name} must have ndim in {tuple(np.atleast_1d(ndim))}, "
                          f"got shape {arr.shape}")
-    if not np.all(np.isfinite(arr)):
+    if check_finite and not np.isfinite(arr).all():
         raise ValueError(f"{name} must contain only finite values (no NaN or inf)")
     return arr

@@ -127,30 +127,139 @@ def lambda_star_from_tones(amplitudes, tones_hz, Ts):
 
 # --- the LMS recursion (31) -----------------------------------------------------------
 
-@njit(cache=True)
-def _lms_kernel(x, mu, lam0, every, out):
-    """lambda_{k+1} = lambda_k + mu/2 y_k x_{k-1}, eq. (31), over the rows of x.
+# The update (31) is evaluated as lam (1 - mu x1^2) + (mu/2) x1 (x0 + x2), algebraically
+# identical to lam + (mu/2)(x0 - 2 lam x1 + x2) x1 but with a single multiply-add on the
+# loop-carried dependency instead of five operations; results agree with the plain
+# form to rounding (tests: 1e-12).  fastmath={"contract"} only allows fused multiply-add.
+_FAST = {"contract"}
 
-    out[b, j] receives lambda after sample k = j*every + every - 1 ... written every
-    ``every`` samples; out may have zero columns when only the final value is wanted.
-    Returns the final lambda of each row.
+
+@njit(cache=True, fastmath=_FAST)
+def _lms_rows(x, mu, lam0, every, out, final):
+    """(31) over the rows of x, one row at a time.
+
+    out[b, j] receives lambda after sample (j + 1) * every - 1; ``out`` may have zero
+    columns when only the final value is wanted.  final[b] gets the last lambda.
+    Returns (max x^2, z) with z = 0 exactly when every sample is finite (z collects
+    x * 0, which is NaN for NaN or inf), so no separate pass over x is needed.
     """
     batch, n = x.shape
-    final = np.empty(batch)
     n_out = out.shape[1]
+    h = 0.5 * mu
+    gamma = 0.0
+    z = 0.0
+    for b in range(batch):
+        for k in range(n):
+            v = x[b, k]
+            z += v * 0.0
+            if v * v > gamma:
+                gamma = v * v
     for b in range(batch):
         lam = lam0
-        j = 0
-        for k in range(n):
-            if k >= 2:
-                xm1 = x[b, k - 1]
-                y = x[b, k] - 2.0 * lam * xm1 + x[b, k - 2]
-                lam = lam + 0.5 * mu * y * xm1
-            if (k + 1) % every == 0 and j < n_out:
-                out[b, j] = lam
-                j += 1
+        xm2 = x[b, 0]
+        xm1 = x[b, 1]
+        if every == 1 and n_out == n:
+            out[b, 0] = lam0
+            out[b, 1] = lam0
+            for k in range(2, n):
+                xk = x[b, k]
+                lam = lam * (1.0 - mu * xm1 * xm1) + h * xm1 * (xk + xm2)
+                out[b, k] = lam
+                xm2 = xm1
+                xm1 = xk
+        elif n_out == 0:
+            for k in range(2, n):
+                xk = x[b, k]
+                lam = lam * (1.0 - mu * xm1 * xm1) + h * xm1 * (xk + xm2)
+                xm2 = xm1
+                xm1 = xk
+        else:
+            j = 0
+            count = 0
+            for k in range(n):
+                if k >= 2:
+                    xk = x[b, k]
+                    lam = lam * (1.0 - mu * xm1 * xm1) + h * xm1 * (xk + xm2)
+                    xm2 = xm1
+                    xm1 = xk
+                count += 1
+                if count == every:
+                    count = 0
+                    if j < n_out:
+                        out[b, j] = lam
+                        j += 1
         final[b] = lam
-    return final
+    return gamma, z
+
+
+_ROWS, _STEPS = 8, 512     # tile: 8 realisations side by side x 512 samples (fits L1/L2)
+
+
+@njit(cache=True, fastmath=_FAST)
+def _lms_tiles(x, mu, lam0, write, out, final, rows, steps):
+    """(31) for many realisations at once.
+
+    Tiles of 8 rows x 512 samples are transposed into a small buffer so that the 8
+    independent recursions sit side by side in memory; LLVM then runs them in SIMD
+    lanes, and the results are transposed back.  ``write`` False keeps only the final
+    values.  Rows of an incomplete last tile use zero-padded lanes that are never
+    written out.  Returns (max x^2, z) like :func:`_lms_rows`, gathered while loading
+    the tiles.
+    """
+    # rows/steps arrive as run-time values on purpose: with a compile-time 8, LLVM
+    # unrolls the lane loop completely and then fails to vectorise it (measured: half
+    # the throughput).
+    batch, n = x.shape
+    h = 0.5 * mu
+    tx = np.zeros((steps + 2, rows))
+    to = np.empty((steps, rows))
+    lam = np.empty(rows)
+    g = np.zeros(rows)      # lane-wise max x^2 and NaN/inf detector, updated in the
+    zz = np.zeros(rows)     # SIMD loop so that no extra serial chain is added
+    gamma = 0.0
+    z = 0.0
+    for b0 in range(0, batch, rows):
+        nb = min(rows, batch - b0)
+        lam[:] = lam0
+        tx[:, :] = 0.0
+        if write:
+            for i in range(nb):
+                out[b0 + i, 0] = lam0
+                out[b0 + i, 1] = lam0
+        for k0 in range(2, n, steps):
+            kn = min(steps, n - k0)
+            for i in range(nb):
+                row = x[b0 + i]
+                for t in range(kn + 2):
+                    tx[t, i] = row[k0 - 2 + t]
+            for t in range(kn):
+                x2 = tx[t]
+                x1 = tx[t + 1]
+                x0 = tx[t + 2]
+                o = to[t]
+                for i in range(rows):
+                    s2 = x1[i] * x1[i]
+                    lam[i] = lam[i] * (1.0 - mu * s2) + h * x1[i] * (x0[i] + x2[i])
+                    o[i] = lam[i]
+                    g[i] = max(g[i], s2)
+                    zz[i] += x1[i] * 0.0
+            if write:
+                for i in range(nb):
+                    orow = out[b0 + i]
+                    for t in range(kn):
+                        orow[k0 + t] = to[t, i]
+        for i in range(nb):
+            final[b0 + i] = lam[i]
+            # the lane loop saw samples 1 .. n-2 of each row; add the two ends
+            for v in (x[b0 + i, 0], x[b0 + i, n - 1]):
+                z += v * 0.0
+                gamma = max(gamma, v * v)
+        for i in range(rows):
+            gamma = max(gamma, g[i])
+            z += zz[i]
+            g[i] = 0.0
+            zz[i] = 0.0
+    return gamma, z
 
 
 def theorem1_step_limit(x):
@@ -159,7 +268,7 @@ def theorem1_step_limit(x):
     return 1.0 / np.max(x * x)
 
 
-def lms(x, mu, lam0=0.0, *, every=1, final_only=False):
+def lms(x, mu, lam0=0.0, *, every=1, final_only=False, out=None):
     """Tune the estimation filter (13) by the LMS update (31).
 
     lambda_{k+1} = lambda_k + (mu/2) y_k x_{k-1},  y_k = x_k - 2 lambda_k x_{k-1} + x_{k-2}.
@@ -177,6 +286,9 @@ def lms(x, mu, lam0=0.0, *, every=1, final_only=False):
         Keep every ``every``-th value of the trajectory.
     final_only : bool
         Return only the final lambda (shape () or (batch,)), allocating nothing else.
+    out : array, optional
+        Preallocated float64 C-contiguous array for the trajectory (shape of the
+        result), reused across calls in long studies to avoid allocating it each time.
 
     Returns
     -------
@@ -184,7 +296,7 @@ def lms(x, mu, lam0=0.0, *, every=1, final_only=False):
         lambda after each sample k (shape like ``x``; entries k < 2 equal ``lam0``),
         every ``every``-th of them, or only the final value.
     """
-    x = finite_array("x", x, ndim=(1, 2))
+    x = finite_array("x", x, ndim=(1, 2), check_finite=False)
     mu = positive("mu", mu)
     lam0 = in_range("lam0", lam0, -1.0, 1.0)
     every = int(every)
@@ -192,15 +304,29 @@ def lms(x, mu, lam0=0.0, *, every=1, final_only=False):
         raise ValueError(f"every must be an integer >= 1, got {every!r}")
     if x.shape[-1] < 3:
         raise ValueError(f"x must hold at least 3 samples along its last axis, got {x.shape}")
-    limit = theorem1_step_limit(x)
+    x2 = np.ascontiguousarray(np.atleast_2d(x))
+    n_out = 0 if final_only else x2.shape[1] // every
+    shape = (x2.shape[0], n_out)
+    if out is None or final_only:
+        out = np.empty(shape)
+    else:
+        want = shape if x.ndim == 2 else (n_out,)
+        if out.shape != want or out.dtype != np.float64 or not out.flags.c_contiguous:
+            raise ValueError(f"out must be a C-contiguous float64 array of shape {want}, "
+                             f"got {out.dtype} {out.shape}")
+        out = out.reshape(shape)
+    final = np.empty(x2.shape[0])
+    if x2.shape[0] >= _ROWS and (every == 1 or final_only):
+        gamma, z = _lms_tiles(x2, mu, lam0, not final_only, out, final, _ROWS, _STEPS)
+    else:
+        gamma, z = _lms_rows(x2, mu, lam0, every, out, final)
+    if z != 0.0:    # NaN or inf somewhere in x (the kernels fold the check into their pass)
+        raise ValueError("x must contain only finite values (no NaN or inf)")
+    limit = 1.0 / gamma if gamma > 0 else np.inf
     if mu >= limit:
         warnings.warn(f"mu = {mu:g} is not below 1/gamma = {limit:g} of this signal; "
                       "Theorem 1 (38) does not guarantee convergence", StepSizeWarning,
                       stacklevel=2)
-    x2 = np.ascontiguousarray(np.atleast_2d(x))
-    n_out = 0 if final_only else x2.shape[1] // every
-    out = np.empty((x2.shape[0], n_out))
-    final = _lms_kernel(x2, mu, lam0, every, out)
     if final_only:
         return final if x.ndim == 2 else final[0]
     return out if x.ndim == 2 else out[0]
