@@ -196,3 +196,12 @@ def test_ideal_filter_cancels_a_random_disturbance(models):
     b, a = fxlms.ideal_filter(Gu, Gd)
     y = fxlms.disturbance_output(Gd, d)[0] + signal.lfilter(*fxlms.tf_coefficients(Gu), signal.lfilter(b, a, d))
     assert np.max(np.abs(y)) < 1e-10 * np.max(np.abs(fxlms.disturbance_output(Gd, d)))
+
+
+def test_exact_mu_limit_brackets_the_floquet_boundary(models):
+    Gu, _, _, GB = models
+    mu_star = fxlms.exact_mu_limit(Gu, GB, F, T)
+    assert fxlms.floquet_radius(Gu, GB, F, T, 0.99 * mu_star) < 1 < fxlms.floquet_radius(Gu, GB, F, T, 1.01 * mu_star)
+    P = 2.0 * np.exp(0.3j)
+    G = fxlms.ratio_model(Gu, P, F, T)
+    assert abs(fxlms.ratio(Gu, G, F) - P) < 1e-12

@@ -465,6 +465,34 @@ def model_for_ratio(Gu, P, f_hz, Ts):
     return two_tap(frequency_response(Gu, f_hz) / complex(P), f_hz, Ts)
 
 
+def ratio_model(Gu, P, f_hz, Ts):
+    """:func:`model_for_ratio` as a ``control.StateSpace`` (dt=Ts), ready for simulation."""
+    g = model_for_ratio(Gu, P, f_hz, Ts)
+    return control.ss(control.tf(list(g), [1.0, 0.0], Ts))
+
+
+def exact_mu_limit(Gu, Gu_hat, f_hz, Ts, *, normalised=False, lo=1e-5, hi=1e3, iterations=50):
+    """Largest step size for which the exact (Floquet) radius at f_hz stays below 1.
+
+    Bisection in log mu, assuming stability for small steps (returns 0.0 if even ``lo``
+    is unstable, ``hi`` if ``hi`` is still stable).  Units of mu are those of
+    :func:`simulate` (normalised or not).
+    """
+    def unstable(mu):
+        return floquet_radius(Gu, Gu_hat, f_hz, Ts, mu, normalised=normalised) >= 1.0
+    if unstable(lo):
+        return 0.0
+    if not unstable(hi):
+        return hi
+    for _ in range(int(iterations)):
+        mid = np.sqrt(lo * hi)
+        if unstable(mid):
+            hi = mid
+        else:
+            lo = mid
+    return float(lo)
+
+
 CONVERGES_MONOTONICALLY, CONVERGES_WITH_GROWTH, UNDECIDED, DIVERGES = 0, 1, 2, 3
 """Classes of a simulated run used by :func:`convergence_map`."""
 
@@ -504,7 +532,7 @@ def convergence_map(Gu, Gd, f_hz, Ts, phases_deg, mu_v2, *, magnitude=1.0, seeds
     for i, ang in enumerate(phases):
         P = magnitude * np.exp(1j * np.radians(ang))
         g = model_for_ratio(Gu, P, f_hz, Ts)
-        model = control.ss(control.tf(list(g), [1.0, 0.0], Ts))
+        model = ratio_model(Gu, P, f_hz, Ts)
         for j, m in enumerate(mus):
             mu = m if normalised else m / V**2
             rho[i, j] = floquet_radius(Gu, model, f_hz, Ts, mu, normalised=normalised)
