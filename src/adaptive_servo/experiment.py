@@ -122,3 +122,52 @@ def predicted_lambda_star(scenario):
     """lambda* of (21) from the tone amplitudes of the noise-free closed loop."""
     return estimator.lambda_star_from_tones(tone_amplitudes(scenario), scenario.tones_hz,
                                             scenario.Ts)
+
+
+def tone_responses(signal_, tones_hz, Ts, amplitude=1.0):
+    """Complex response per unit excitation of each tone, by least squares.
+
+    Fits signal_ ~ sum_i Re(c_i e^{j w_i k}) and returns c_i / amplitude, i.e. the
+    closed-loop transfer from the zero-phase tones of (10) to the signal.  Exact for a
+    noise-free steady state; noise averages out with the record length.
+    """
+    k = np.arange(len(signal_))
+    w = 2 * np.pi * np.asarray(tones_hz, float) * Ts
+    A = np.hstack([np.cos(np.outer(k, w)), -np.sin(np.outer(k, w))])
+    coef, *_ = np.linalg.lstsq(A, np.asarray(signal_, float), rcond=None)
+    n = w.size
+    return (coef[:n] + 1j * coef[n:]) / amplitude
+
+
+def open_loop_from_closed(T_tones, C_tones):
+    """Plant response P from the measured excitation-to-PES response T = -P/(1 + C P).
+
+    Solving for P gives P = -T / (1 + C T); C is the drive's own controller, known to
+    its firmware.  Used to remove the closed-loop bias of lambda* (Part III study).
+    """
+    T_tones = np.asarray(T_tones, complex)
+    return -T_tones / (1 + np.asarray(C_tones, complex) * T_tones)
+
+
+def corrected_estimate_hz(run, scenario, amplitude=1.0):
+    """Resonance frequency from a run with the closed-loop bias removed (this book's).
+
+    1. the PES is fitted tone by tone (:func:`tone_responses`), giving T = -P S;
+    2. the plant is recovered with the drive's own controller, P = -T/(1 + C T);
+    3. the rigid body is divided out (|w^2 P| is the mode's own response) and the peak
+       over the tone grid is located by parabolic interpolation in log magnitude.
+    Needs the tone grid to straddle the peak; returns the peak frequency in Hz.
+    """
+    Ts = scenario.Ts
+    tones = np.asarray(scenario.tones_hz, float)
+    pes = run.pes[run.settle:] / PES_COUNTS_PER_UNIT
+    T_tones = tone_responses(pes, tones, Ts, amplitude)
+    T_tones = T_tones * np.exp(-2j * np.pi * tones * Ts * run.settle)   # record starts at settle
+    C = hdd.frequency_response(hdd.controller(Ts=Ts), tones)
+    mode = np.abs(open_loop_from_closed(T_tones, C)) * (2 * np.pi * tones) ** 2
+    y = np.log(mode)
+    i = int(np.argmax(y))
+    if i == 0 or i == y.size - 1:
+        return float(tones[i])
+    step = tones[1] - tones[0]
+    return float(tones[i] + 0.5 * step * (y[i - 1] - y[i + 1]) / (y[i - 1] - 2 * y[i] + y[i + 1]))

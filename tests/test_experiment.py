@@ -1,0 +1,45 @@
+"""The simulated estimation experiment (experiment.py)."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from adaptive_servo import estimator as est
+from adaptive_servo import experiment, hdd, paper
+
+TS = paper.TS
+
+
+def test_noise_free_simulation_matches_frequency_response_prediction():
+    sc = dataclasses.replace(experiment.MODE1, noise=experiment.NO_NOISE)
+    run = experiment.simulate(sc, n=30000, seed=0)
+    assert est.lambda_star(run.x) == pytest.approx(experiment.predicted_lambda_star(sc), abs=2e-3)
+
+
+def test_tone_responses_recover_a_known_transfer():
+    tones = np.array([7000.0, 7300.0, 7600.0])
+    k = np.arange(5000)
+    c = np.array([1.0 + 0.5j, -0.2j, 0.3])
+    sig = sum(np.real(ci * np.exp(2j * np.pi * f * TS * k)) for ci, f in zip(c, tones))
+    assert np.allclose(experiment.tone_responses(sig, tones, TS), c, atol=1e-10)
+
+
+def test_open_loop_from_closed_inverts_the_loop():
+    tones = paper.TONES_MODE1_HZ
+    T = hdd.frequency_response(hdd.excitation_to_pes(), tones)
+    C = hdd.frequency_response(hdd.controller(), tones)
+    P = hdd.frequency_response(hdd.plant(), tones)
+    assert np.allclose(experiment.open_loop_from_closed(T, C), P, rtol=1e-9)
+
+
+def test_corrected_estimate_finds_the_mode_within_30_hz():
+    run = experiment.simulate(experiment.MODE1, n=20000, seed=3)
+    assert experiment.corrected_estimate_hz(run, experiment.MODE1) == pytest.approx(7400.0, abs=30.0)
+
+
+def test_simulation_is_deterministic_for_a_seed():
+    a = experiment.simulate(experiment.MODE1, n=5000, seed=11).pes
+    b = experiment.simulate(experiment.MODE1, n=5000, seed=11).pes
+    c = experiment.simulate(experiment.MODE1, n=5000, seed=12).pes
+    assert np.array_equal(a, b) and not np.array_equal(a, c)
