@@ -1,0 +1,183 @@
+"""Many drives at once: the loop of :mod:`adaptive_servo.hdd` vectorised over a fleet.
+
+Every drive has its own pair of resonance modes; controller, sampling and delay are
+shared.  Plant responses are computed exactly (ZOH with the computation delay) from a
+partial-fraction expansion of model (5), so 10,000 drives cost a few array operations
+instead of 10,000 state-space objects; closed-loop stability comes from the eigenvalues
+of the assembled closed-loop matrices, batched.
+"""
+
+import numpy as np
+import scipy.linalg
+
+from . import hdd, notch, paper
+from .lti import frequency_response
+
+
+def _zoh_delay_term(p, r, zinv, Ts, Td):
+    """Discrete response of r/(s - p) behind a ZOH with input delay Td, at z^-1 = zinv."""
+    e_rest = np.exp(p * (Ts - Td))
+    g0 = r * (e_rest - 1) / p
+    g1 = r * e_rest * (np.exp(p * Td) - 1) / p
+    return (g0 * zinv + g1 * zinv**2) / (1 - np.exp(p * Ts) * zinv)
+
+
+def plant_response(f1_hz, f2_hz, xi1, xi2, f_hz, Ka=paper.KA, Ts=paper.TS, Td=paper.TD):
+    """P(e^{j w Ts}) of model (5) for many drives: arrays (drives,) -> (drives, len(f_hz)).
+
+    P(s) = Ka/s^2 M1(s) M2(s) = Ka/s^2 + B/s + sum_i r_i/(s - p_i); each term is sampled
+    exactly with the ZOH and the delay Td, so the result equals ``hdd.plant`` (tested).
+    """
+    w1 = 2 * np.pi * np.asarray(f1_hz, float)[:, None]
+    w2 = 2 * np.pi * np.asarray(f2_hz, float)[:, None]
+    z1 = np.asarray(xi1, float)[:, None] * np.ones_like(w1)
+    z2 = np.asarray(xi2, float)[:, None] * np.ones_like(w2)
+    zinv = np.exp(-2j * np.pi * np.asarray(f_hz, float) * Ts)[None, :]
+    # double integrator Ka/s^2 with delay (closed form of eq. (2), position output)
+    g0 = np.array([(Ts - Td) ** 2 / 2, Ts - Td])
+    g1 = np.array([(2 * Ts - Td) * Td / 2, Td])
+    num = (g0[0] * zinv + g1[0] * zinv**2) * (1 - zinv) + Ts * zinv * (g0[1] * zinv + g1[1] * zinv**2)
+    rigid = Ka * num / (1 - zinv) ** 2
+    # 1/s term: B = -Ka (2 xi1/w1 + 2 xi2/w2), an integrator behind the same hold
+    B = -Ka * (2 * z1 / w1 + 2 * z2 / w2)
+    integ = B * ((Ts - Td) * zinv + Td * zinv**2) / (1 - zinv)
+    total = rigid + integ
+    for w, z, wo, zo in ((w1, z1, w2, z2), (w2, z2, w1, z1)):
+        for sign in (1, -1):
+            p = w * (-z + sign * 1j * np.sqrt(1 - z * z))
+            d_own = 2 * p + 2 * z * w                 # derivative of s^2 + 2 z w s + w^2 at p
+            d_other = p * p + 2 * zo * wo * p + wo * wo
+            r = Ka * w1**2 * w2**2 / (p * p * d_own * d_other)
+            total = total + _zoh_delay_term(p, r, zinv, Ts, Td)
+    return total
+
+
+def _continuous_actuator(f1_hz, f2_hz, xi1, xi2, Ka):
+    """Batched continuous model (5): states (p2, p2', p1, p1', x, v), input u, output x."""
+    n = len(f1_hz)
+    w1, w2 = 2 * np.pi * np.asarray(f1_hz, float), 2 * np.pi * np.asarray(f2_hz, float)
+    A = np.zeros((n, 6, 6))
+    A[:, 0, 1] = 1
+    A[:, 1, 0] = -w2**2
+    A[:, 1, 1] = -2 * np.asarray(xi2) * w2
+    A[:, 2, 3] = 1
+    A[:, 3, 2] = -w1**2
+    A[:, 3, 3] = -2 * np.asarray(xi1) * w1
+    A[:, 3, 0] = w1**2
+    A[:, 5, 2] = Ka
+    A[:, 4, 5] = 1
+    Bv = np.zeros((n, 6))
+    Bv[:, 1] = w2**2
+    return A, Bv
+
+
+def _zoh_pairs(A, Bv, tau):
+    n, m = A.shape[0], A.shape[1]
+    M = np.zeros((n, m + 1, m + 1))
+    M[:, :m, :m] = A * tau
+    M[:, :m, m] = Bv * tau
+    E = scipy.linalg.expm(M)
+    return E[:, :m, :m], E[:, :m, m]
+
+
+def _notch_ss(b, a):
+    """Controllable canonical form of a biquad in powers of z^-1 (batched over drives)."""
+    b = np.asarray(b, float)
+    a = np.asarray(a, float)
+    n = b.shape[0]
+    A = np.zeros((n, 2, 2))
+    A[:, 0, :] = -a[:, 1:]
+    A[:, 1, 0] = 1
+    Bv = np.zeros((n, 2))
+    Bv[:, 0] = 1
+    Cv = b[:, 1:] - b[:, :1] * a[:, 1:]
+    return A, Bv, Cv, b[:, 0]
+
+
+def closed_loop_radius(f1_hz, f2_hz, xi1, xi2, notches=(), Ka=paper.KA, Ts=paper.TS, Td=paper.TD):
+    """Spectral radius of the closed loop of each drive (< 1: stable).
+
+    ``notches``: sequence of (b, a) pairs, each b and a of shape (drives, 3) or (3,).
+    """
+    n = len(f1_hz)
+    A, Bv = _continuous_actuator(f1_hz, f2_hz, xi1, xi2, Ka)
+    Phi, _ = _zoh_pairs(A, Bv, Ts)
+    Phi_rest, G0 = _zoh_pairs(A, Bv, Ts - Td)
+    _, Gd = _zoh_pairs(A, Bv, Td)
+    G1 = np.einsum("nij,nj->ni", Phi_rest, Gd)
+    Cy = np.zeros(6)
+    Cy[4] = 1.0
+    ctrl = hdd.controller(Ts=Ts, Td=Td, Ka=Ka)
+    Ac, Bc, Cc, Dc = (np.asarray(m, float) for m in (ctrl.A, ctrl.B, ctrl.C, ctrl.D))
+    blocks = [_notch_ss(np.broadcast_to(b, (n, 3)), np.broadcast_to(a, (n, 3))) for b, a in notches]
+    nk = len(blocks)
+    size = 7 + 4 + 2 * nk
+    M = np.zeros((n, size, size))
+    # signal chain: y = Cy x_p; pes = -y; u_c = Cc x_c + Dc pes; notch k: v_k = Cn x_n + Dn v_{k-1}; u = v_last
+    # express u as a row vector over the state: u = U @ state
+    U = np.zeros((n, size))
+    U[:, 7:11] = Cc[0]
+    U[:, :6] = -Dc[0, 0] * Cy
+    for k, (An, Bn, Cn, Dn) in enumerate(blocks):
+        idx = slice(11 + 2 * k, 13 + 2 * k)
+        prev = U.copy()
+        M[:, idx, idx] = An
+        M[:, idx, :] += Bn[:, :, None] * prev[:, None, :]
+        U = prev * Dn[:, None]
+        U[:, idx] += Cn
+    # plant with delay state s = u_{k-1}: x+ = Phi x + G0 u + G1 s; s+ = u
+    M[:, :6, :6] += Phi
+    M[:, :6, 6] += G1
+    M[:, :6, :] += G0[:, :, None] * U[:, None, :]
+    M[:, 6, :] = U
+    # controller: x_c+ = Ac x_c + Bc pes
+    M[:, 7:11, 7:11] += Ac
+    M[:, 7:11, :6] += -Bc[:, 0][None, :, None] * Cy[None, None, :]
+    return np.max(np.abs(np.linalg.eigvals(M)), axis=1)
+
+
+def loop_metrics(L, f_hz):
+    """Crossover [Hz], phase margin [deg] and gain margin above crossover [dB] of each row
+    of sampled loop gains L (drives, len(f_hz)), by interpolation on the grid."""
+    f = np.asarray(f_hz, float)
+    mag = np.log(np.abs(L))
+    n = L.shape[0]
+    fc = np.full(n, np.nan)
+    pm = np.full(n, np.nan)
+    gm = np.full(n, np.inf)
+    down = (mag[:, :-1] > 0) & (mag[:, 1:] <= 0)
+    first = np.where(down.any(axis=1), down.argmax(axis=1), -1)
+    rows = np.nonzero(first >= 0)[0]
+    i = first[rows]
+    t = mag[rows, i] / (mag[rows, i] - mag[rows, i + 1])
+    fc[rows] = f[i] + t * (f[i + 1] - f[i])
+    Lc = L[rows, i] + t * (L[rows, i + 1] - L[rows, i])
+    pm[rows] = np.degrees(np.angle(-Lc))
+    negL = -L
+    im = np.imag(negL)
+    cross = (np.sign(im[:, :-1]) != np.sign(im[:, 1:])) & (np.real(negL[:, :-1]) > 0)
+    cross &= f[None, :-1] > fc[:, None]
+    g = -20 * np.log10(np.abs(L[:, :-1]))
+    g = np.where(cross, g, np.inf)
+    gm = g.min(axis=1)
+    return fc, pm, gm
+
+
+def controller_response(f_hz, Ts=paper.TS, Td=paper.TD):
+    """C(e^{j w Ts}) of the paper's controller (3)/(4) on a grid."""
+    return frequency_response(hdd.controller(Ts=Ts, Td=Td), f_hz)
+
+
+def notch_response(b, a, f_hz, Ts=paper.TS):
+    """Batched notch response: b, a of shape (drives, 3) -> (drives, len(f_hz))."""
+    zinv = np.exp(-2j * np.pi * np.asarray(f_hz, float) * Ts)[None, :]
+    b = np.atleast_2d(b)
+    a = np.atleast_2d(a)
+    return ((b[:, :1] + b[:, 1:2] * zinv + b[:, 2:3] * zinv**2)
+            / (a[:, :1] + a[:, 1:2] * zinv + a[:, 2:3] * zinv**2))
+
+
+def notches_from_lambda(lam, depth_db=paper.NOTCH_DEPTH_DB, xi=paper.NOTCH_XI, Ts=paper.TS):
+    """(b, a) arrays (drives, 3) of the notches (61) for an array of lambda*."""
+    pairs = [notch.from_lambda(float(l), Ts, depth_db, xi) for l in np.atleast_1d(lam)]
+    return np.array([p[0] for p in pairs]), np.array([p[1] for p in pairs])
