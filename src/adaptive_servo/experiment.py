@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 import control
 import numpy as np
 from scipy import signal
+from numba import njit
 
 from . import estimator, hdd, paper
 from ._checks import positive
@@ -171,3 +172,70 @@ def corrected_estimate_hz(run, scenario, amplitude=1.0):
         return float(tones[i])
     step = tones[1] - tones[0]
     return float(tones[i] + 0.5 * step * (y[i - 1] - y[i + 1]) / (y[i - 1] - 2 * y[i] + y[i + 1]))
+
+
+@njit(cache=True)
+def _run_blocks(Ms, Bes, Bds, Cps, Dps, block, e, d, out):
+    """Time-varying closed loop: matrices j = k // block drive sample k."""
+    n = e.size
+    nb, m, _ = Ms.shape
+    z = np.zeros(m)
+    zn = np.empty(m)
+    for k in range(n):
+        j = min(k // block, nb - 1)
+        acc = Dps[j] * d[k]
+        for i in range(m):
+            acc += Cps[j, i] * z[i]
+        out[k] = acc
+        for i in range(m):
+            s = Bes[j, i] * e[k] + Bds[j, i] * d[k]
+            for q in range(m):
+                s += Ms[j, i, q] * z[q]
+            zn[i] = s
+        for i in range(m):
+            z[i] = zn[i]
+
+
+def simulate_drift(scenario, f1_hz, f2_hz, block=227, seed=0, amplitude=1.0):
+    """Excite a loop whose modes drift: ``f1_hz``, ``f2_hz`` give each sample's mode
+    frequencies (arrays of length n); the plant matrices are recomputed every ``block``
+    samples (the state keeps its physical meaning across the switch).  Returns a
+    :class:`Run` (PES and band-passed PES in counts, settle 2000 samples)."""
+    from . import fleet
+    f1_hz = np.asarray(f1_hz, float)
+    f2_hz = np.asarray(f2_hz, float)
+    n = f1_hz.size
+    Ts = scenario.Ts
+    starts = np.arange(0, n, int(block))
+    (fa, xa), (fb, xb) = scenario.modes
+    M, Be, Bd, Cp, Dp = fleet.closed_loop_system(f1_hz[starts], f2_hz[starts], np.full(starts.size, xa),
+                                                 np.full(starts.size, xb), Ts=Ts)
+    rng = np.random.default_rng(seed)
+    ext = estimator.excitation(scenario.tones_hz, Ts, n, amplitude)
+    d = noise_to_pes(scenario.noise, n, Ts, rng) / PES_COUNTS_PER_UNIT
+    pes = np.empty(n)
+    _run_blocks(M, Be, Bd, Cp, Dp, int(block), ext, d, pes)
+    pes *= PES_COUNTS_PER_UNIT
+    b, a = scenario.bpf
+    return Run(ext, pes, signal.lfilter(b, a, pes), 2000)
+
+
+def fft_peak_track(x, Ts, n_fft, hop, f_lo_hz, f_hi_hz):
+    """Frequency of the strongest spectral line of x in [f_lo, f_hi], frame by frame.
+
+    Hann window of ``n_fft`` samples every ``hop`` samples, peak bin refined by parabolic
+    interpolation of the log magnitude (the scheme of FFT notch trackers in flight
+    controllers).  Returns (sample index at the end of each frame, frequency in Hz).
+    """
+    win = np.hanning(n_fft)
+    freqs = np.fft.rfftfreq(n_fft, Ts)
+    band = np.nonzero((freqs >= f_lo_hz) & (freqs <= f_hi_hz))[0]
+    ends, out = [], []
+    for end in range(n_fft, len(x) + 1, int(hop)):
+        spec = np.log(np.abs(np.fft.rfft(win * x[end - n_fft:end])) + 1e-300)
+        i = band[np.argmax(spec[band])]
+        y0, y1, y2 = spec[i - 1], spec[i], spec[i + 1]
+        delta = 0.5 * (y0 - y2) / (y0 - 2 * y1 + y2)
+        ends.append(end - 1)
+        out.append(freqs[i] + delta * (freqs[1] - freqs[0]))
+    return np.array(ends), np.array(out)

@@ -94,10 +94,13 @@ def _notch_ss(b, a):
     return A, Bv, Cv, b[:, 0]
 
 
-def closed_loop_radius(f1_hz, f2_hz, xi1, xi2, notches=(), Ka=paper.KA, Ts=paper.TS, Td=paper.TD):
-    """Spectral radius of the closed loop of each drive (< 1: stable).
+def closed_loop_system(f1_hz, f2_hz, xi1, xi2, notches=(), Ka=paper.KA, Ts=paper.TS, Td=paper.TD):
+    """Closed-loop state-space matrices of each drive, batched.
 
-    ``notches``: sequence of (b, a) pairs, each b and a of shape (drives, 3) or (3,).
+    State: plant (6), previous plant input (1), controller (4), notch states (2 each).
+    Inputs: excitation e added to the plant input after the notches, and output noise d
+    added to the measured position.  Returns (M, Be, Bd, Cp, Dp) with
+    z(k+1) = M z(k) + Be e(k) + Bd d(k) and PES(k) = Cp z(k) + Dp d(k).
     """
     n = len(f1_hz)
     A, Bv = _continuous_actuator(f1_hz, f2_hz, xi1, xi2, Ka)
@@ -110,29 +113,46 @@ def closed_loop_radius(f1_hz, f2_hz, xi1, xi2, notches=(), Ka=paper.KA, Ts=paper
     ctrl = hdd.controller(Ts=Ts, Td=Td, Ka=Ka)
     Ac, Bc, Cc, Dc = (np.asarray(m, float) for m in (ctrl.A, ctrl.B, ctrl.C, ctrl.D))
     blocks = [_notch_ss(np.broadcast_to(b, (n, 3)), np.broadcast_to(a, (n, 3))) for b, a in notches]
-    nk = len(blocks)
-    size = 7 + 4 + 2 * nk
+    size = 11 + 2 * len(blocks)
     M = np.zeros((n, size, size))
-    # signal chain: y = Cy x_p; pes = -y; u_c = Cc x_c + Dc pes; notch k: v_k = Cn x_n + Dn v_{k-1}; u = v_last
-    # express u as a row vector over the state: u = U @ state
+    # u = U z + Ud d: controller output through the notch chain (pes = -Cy x - d)
     U = np.zeros((n, size))
     U[:, 7:11] = Cc[0]
     U[:, :6] = -Dc[0, 0] * Cy
+    Ud = np.full(n, -Dc[0, 0])
+    Bd = np.zeros((n, size))
+    Bd[:, 7:11] = -Bc[:, 0]
     for k, (An, Bn, Cn, Dn) in enumerate(blocks):
         idx = slice(11 + 2 * k, 13 + 2 * k)
-        prev = U.copy()
         M[:, idx, idx] = An
-        M[:, idx, :] += Bn[:, :, None] * prev[:, None, :]
-        U = prev * Dn[:, None]
+        M[:, idx, :] += Bn[:, :, None] * U[:, None, :]
+        Bd[:, idx] += Bn * Ud[:, None]
+        U = U * Dn[:, None]
+        Ud = Ud * Dn
         U[:, idx] += Cn
-    # plant with delay state s = u_{k-1}: x+ = Phi x + G0 u + G1 s; s+ = u
+    # plant with delay state s = u_{k-1} + e_{k-1}
     M[:, :6, :6] += Phi
     M[:, :6, 6] += G1
     M[:, :6, :] += G0[:, :, None] * U[:, None, :]
     M[:, 6, :] = U
-    # controller: x_c+ = Ac x_c + Bc pes
+    Be = np.zeros((n, size))
+    Be[:, :6] = G0
+    Be[:, 6] = 1.0
+    Bd[:, :6] += G0 * Ud[:, None]
+    Bd[:, 6] += Ud
     M[:, 7:11, 7:11] += Ac
     M[:, 7:11, :6] += -Bc[:, 0][None, :, None] * Cy[None, None, :]
+    Cp = np.zeros((n, size))
+    Cp[:, :6] = -Cy
+    return M, Be, Bd, Cp, np.full(n, -1.0)
+
+
+def closed_loop_radius(f1_hz, f2_hz, xi1, xi2, notches=(), Ka=paper.KA, Ts=paper.TS, Td=paper.TD):
+    """Spectral radius of the closed loop of each drive (< 1: stable).
+
+    ``notches``: sequence of (b, a) pairs, each b and a of shape (drives, 3) or (3,).
+    """
+    M = closed_loop_system(f1_hz, f2_hz, xi1, xi2, notches, Ka, Ts, Td)[0]
     return np.max(np.abs(np.linalg.eigvals(M)), axis=1)
 
 
