@@ -17,3 +17,10 @@ parts:
       - file: book/fxlms_cases
       - file: book/fxlms_normalised
       - file: book/fxlms_chirp
+  - caption: "Part III: beyond the papers"
+    chapters:
+      - file: book/study_fleet
+      - file: book/study_lambda_bias
+      - file: book/study_drift
+      - file: book/study_fxlms_map
+      - file: book/beyond_summary
