@@ -43,7 +43,15 @@ parse:
 sphinx:
   extra_extensions:
     - sphinx_exercise
+    - sphinx.ext.autodoc
+    - sphinx.ext.napoleon
   config:
+    autodoc_member_order: bysource
+    autodoc_typehints: none
+    napoleon_numpy_docstring: true
+    nitpick_ignore_regex:
+      - ["py:class", ".*"]
+      - ["py:obj", ".*"]
     nb_execution_raise_on_error: true
     bibtex_reference_style: author_year
     html_show_copyright: true

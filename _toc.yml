@@ -24,3 +24,6 @@ parts:
       - file: book/study_drift
       - file: book/study_fxlms_map
       - file: book/beyond_summary
+  - caption: "Reference"
+    chapters:
+      - file: book/api

@@ -170,3 +170,11 @@ def test_warning_uses_the_largest_sample_including_the_ends(rows):
     x[-1, -1] = 100.0            # gamma = 1e4 sits in the last sample
     with pytest.warns(est.StepSizeWarning):
         est.lms(x if rows > 1 else x[0], 2e-4)
+
+
+def test_bandpass_gain_against_the_response_at_fc():
+    for fc, r in ((7800.0, 0.6), (10500.0, 0.7), (3000.0, 0.95)):
+        K = est.bandpass_gain(fc, r, TS)
+        w = 2 * np.pi * fc * TS
+        z = np.exp(1j * w)
+        assert K * abs(z * z - 1) / abs(z * z - 2 * r * np.cos(w) * z + r * r) == pytest.approx(1.0, abs=1e-12)

@@ -85,3 +85,9 @@ def test_xi_from_coefficients_inverts_from_lambda():
 def test_bad_input_raises(call, fragment):
     with pytest.raises(ValueError, match=fragment):
         call()
+
+
+def test_prewarped_omega_is_tan_of_half_the_digital_frequency():
+    assert notch.prewarped_omega(7400.0, TS) == pytest.approx(np.tan(np.pi * 7400.0 * TS), rel=1e-15)
+    with pytest.raises(ValueError, match="f_hz must lie in"):
+        notch.prewarped_omega(0.0, TS)

@@ -83,3 +83,12 @@ def test_excitation_level_window(x):
 def test_bad_input_raises(call, fragment):
     with pytest.raises(ValueError, match=fragment):
         call()
+
+
+def test_y_star_bound_46_with_the_resonance_frequency():
+    tones = paper.TONES_MODE1_HZ
+    amps = np.ones(tones.size)
+    manual = np.sum(2 * np.abs(np.cos(2 * np.pi * tones * TS) - np.cos(2 * np.pi * 7400 * TS)))
+    assert theorem.y_star_bound(amps, tones, 7400.0, TS) == pytest.approx(manual, rel=1e-12)
+    lam = np.cos(2 * np.pi * 7400 * TS)
+    assert theorem.y_star_bound_exact(amps, tones, lam, TS) == pytest.approx(manual, rel=1e-12)

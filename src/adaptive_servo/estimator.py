@@ -41,7 +41,7 @@ def excitation(tones_hz, Ts, n, amplitude=1.0, phases=None):
 
 
 def bandpass_gain(fc_hz, r, Ts):
-    """K of eq. (12b): the gain that makes |H_BPF| = 1 at w_c.
+    """K of eq. (12b): the gain that makes abs(H_BPF) = 1 at w_c.
 
     K = (1 - r) sqrt(r^2 - 2 r cos(2 w_c) + 1) / sqrt(2 (1 - cos 2 w_c)), w_c = 2 pi fc Ts.
     (The extracted print places the '+1' outside the root; only the form above gives
@@ -263,7 +263,7 @@ def _lms_tiles(x, mu, lam0, write, out, final, rows, steps):
 
 
 def theorem1_step_limit(x):
-    """1/gamma with gamma = max |x_k|^2, eq. (35): Theorem 1 needs 0 < mu < 1/gamma (38)."""
+    """1/gamma with gamma = max abs(x_k)^2, eq. (35): Theorem 1 needs 0 < mu < 1/gamma (38)."""
     x = np.asarray(x, float)
     return 1.0 / np.max(x * x)
 

@@ -110,7 +110,7 @@ def simulate(scenario, n=20000, seed=0, settle=2000, amplitude=1.0):
 
 def tone_amplitudes(scenario, amplitude=1.0):
     """Steady-state amplitude of each tone in the band-passed PES [counts], from the
-    frequency responses (no simulation): |P S| |H_BPF| per tone."""
+    frequency responses (no simulation): abs(P S) abs(H_BPF) per tone."""
     to_pes = hdd.excitation_to_pes(scenario.modes, Ts=scenario.Ts)
     b, a = scenario.bpf
     zinv = np.exp(-2j * np.pi * scenario.tones_hz * scenario.Ts)
@@ -125,17 +125,17 @@ def predicted_lambda_star(scenario):
                                             scenario.Ts)
 
 
-def tone_responses(signal_, tones_hz, Ts, amplitude=1.0):
+def tone_responses(record, tones_hz, Ts, amplitude=1.0):
     """Complex response per unit excitation of each tone, by least squares.
 
-    Fits signal_ ~ sum_i Re(c_i e^{j w_i k}) and returns c_i / amplitude, i.e. the
+    Fits ``record`` ~ sum_i Re(c_i e^{j w_i k}) and returns c_i / amplitude, i.e. the
     closed-loop transfer from the zero-phase tones of (10) to the signal.  Exact for a
     noise-free steady state; noise averages out with the record length.
     """
-    k = np.arange(len(signal_))
+    k = np.arange(len(record))
     w = 2 * np.pi * np.asarray(tones_hz, float) * Ts
     A = np.hstack([np.cos(np.outer(k, w)), -np.sin(np.outer(k, w))])
-    coef, *_ = np.linalg.lstsq(A, np.asarray(signal_, float), rcond=None)
+    coef, *_ = np.linalg.lstsq(A, np.asarray(record, float), rcond=None)
     n = w.size
     return (coef[:n] + 1j * coef[n:]) / amplitude
 
@@ -155,8 +155,9 @@ def corrected_estimate_hz(run, scenario, amplitude=1.0):
 
     1. the PES is fitted tone by tone (:func:`tone_responses`), giving T = -P S;
     2. the plant is recovered with the drive's own controller, P = -T/(1 + C T);
-    3. the rigid body is divided out (|w^2 P| is the mode's own response) and the peak
+    3. the rigid body is divided out (abs(w^2 P) is the mode's own response) and the peak
        over the tone grid is located by parabolic interpolation in log magnitude.
+
     Needs the tone grid to straddle the peak; returns the peak frequency in Hz.
     """
     Ts = scenario.Ts

@@ -116,15 +116,15 @@ def mean_matrix(P, f_hz, Ts, mu, V):
 
 
 def mean_spectral_radius(P, f_hz, Ts, mu, V):
-    """Largest |eigenvalue| of the averaged system (14): < 1 means mean convergence."""
+    """Largest abs(eigenvalue) of the averaged system (14): < 1 means mean convergence."""
     return float(np.max(np.abs(np.linalg.eigvals(mean_matrix(P, f_hz, Ts, mu, V)))))
 
 
 def characteristic_coefficients(P, f_hz, Ts, mu, V, printed=False):
     """(a1, a2) of the characteristic equation q^2 + a1 q + a2 = 0 of (14), eq. (15).
 
-    a1 = -2 + mu V^2 X and a2 = 1 - mu V^2 X + (mu^2 V^4 / 4) sin^2(wT) |P|^2, using
-    c0 + c1 cos wT = X and c0^2 + 2 c0 c1 cos wT + c1^2 = |P|^2.  The printed (15) lacks
+    a1 = -2 + mu V^2 X and a2 = 1 - mu V^2 X + (mu^2 V^4 / 4) sin^2(wT) abs(P)^2, using
+    c0 + c1 cos wT = X and c0^2 + 2 c0 c1 cos wT + c1^2 = abs(P)^2.  The printed (15) lacks
     the factor sin^2(wT) in a2 (``printed=True`` returns that form); (16)-(17) have it.
     """
     mu, V = positive("mu", mu), positive("V", V)
@@ -137,7 +137,7 @@ def characteristic_coefficients(P, f_hz, Ts, mu, V, printed=False):
 def mean_condition_exact(P, f_hz, Ts, mu, V):
     """Jury conditions of the averaged system (14) kept in full, (16) and (17).
 
-    A(-1) > 0 is (16); |a2| < 1 gives 0 < mu V^2 X and mu V^2 sin^2(wT)|P|^2 / 4 < X.  The
+    A(-1) > 0 is (16); abs(a2) < 1 gives 0 < mu V^2 X and mu V^2 sin^2(wT)abs(P)^2 / 4 < X.  The
     paper keeps only mu V^2 X / 2 < 1 (18); this function keeps every term.
     """
     a1, a2 = characteristic_coefficients(P, f_hz, Ts, mu, V)
@@ -214,8 +214,8 @@ def _fxlms_kernel(Au, Bu, Cu, Du, d, v, yd, mu, w_init, w_true, start, sign, nor
                   every, out_w, out_y, stats):
     """One pass over every row: u = W^T [d_k, d_{k-1}], y = Gu u + yd, W += sign g x y.
 
-    stats[b] = (final |eps|, max |eps|, largest one-step relative growth of |eps| after
-    start while |eps| > 1e-9 |eps_0|, sum y^2 after start).
+    stats[b] = (final abs(eps), max abs(eps), largest one-step relative growth of abs(eps) after
+    start while abs(eps) > 1e-9 abs(eps_0), sum y^2 after start).
     """
     batch, n = d.shape
     nu = Au.shape[0]
@@ -311,7 +311,7 @@ def simulate(Gu, Gd, d, v, mu, *, w_init=(0.0, 0.0), w_true=(0.0, 0.0), start=0,
     Returns
     -------
     dict with 'w' (..., n_out, 2), 'y' (..., n_out), 'w_final' (..., 2) and 'stats'
-    (..., 4): final |eps|, max |eps|, largest one-step relative growth of |eps|,
+    (..., 4): final abs(eps), max abs(eps), largest one-step relative growth of abs(eps),
     sum of y^2 after ``start``.
     """
     d = finite_array("d", d, ndim=(1, 2))
@@ -498,10 +498,10 @@ CONVERGES_MONOTONICALLY, CONVERGES_WITH_GROWTH, UNDECIDED, DIVERGES = 0, 1, 2, 3
 
 
 def classify(stats, growth_tol=1e-3, converged=0.1):
-    """Class of each run from :func:`simulate` statistics, relative to |eps(0)| = 1.
+    """Class of each run from :func:`simulate` statistics, relative to abs(eps(0)) = 1.
 
-    Converged: final |eps| < ``converged``; monotone if no step grew |eps| by more than
-    ``growth_tol`` (relative).  Diverged: final |eps| > 1 or not finite.  Otherwise
+    Converged: final abs(eps) < ``converged``; monotone if no step grew abs(eps) by more than
+    ``growth_tol`` (relative).  Diverged: final abs(eps) > 1 or not finite.  Otherwise
     undecided (too slow to tell within the record).
     """
     final, growth = stats[..., 0], stats[..., 2]
@@ -518,7 +518,7 @@ def convergence_map(Gu, Gd, f_hz, Ts, phases_deg, mu_v2, *, magnitude=1.0, seeds
     """Simulate FXLMS over a grid of angle P (deg) and mu V^2, several seeds each.
 
     Each seed draws the disturbance phase and the direction of the initial error
-    (|eps(0)| = 1).  Returns a dict with 'cls' (n_phase, n_mu, seeds) classes,
+    (abs(eps(0)) = 1).  Returns a dict with 'cls' (n_phase, n_mu, seeds) classes,
     'stats', the grid, 'V' and the exact per-sample Floquet radius 'rho' (n_phase, n_mu).
     For ``normalised=True`` the step size axis is mu itself (28) rather than mu V^2.
     """
@@ -572,7 +572,7 @@ def fit_fir(f_hz, H, order, Ts):
 def fit_iir(f_hz, H, nb, na, Ts, iterations=10):
     """IIR B(z^-1)/A(z^-1) fitted to H(f) by iterated linearised least squares.
 
-    Levy's linearisation B - H A ~ 0 with a[0] = 1, re-weighted by 1/|A| (Steiglitz-
+    Levy's linearisation B - H A ~ 0 with a[0] = 1, re-weighted by 1/abs(A) (Steiglitz-
     McBride style).  Returns (b, a) in powers of z^-1.
     """
     wT = _omega_T(f_hz, Ts)

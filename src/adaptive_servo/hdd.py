@@ -259,7 +259,7 @@ def _f_grid(Ts, n=4000, f_min_hz=10.0):
 
 
 def crossover_hz(loop, f_min_hz=10.0):
-    """Lowest gain-crossover frequency of L: first f where |L| falls through 1."""
+    """Lowest gain-crossover frequency of L: first f where abs(L) falls through 1."""
     f = _f_grid(loop.dt, f_min_hz=f_min_hz)
     g = np.log(np.abs(frequency_response(loop, f)))
     idx = np.nonzero((g[:-1] > 0) & (g[1:] <= 0))[0]
@@ -293,7 +293,7 @@ def phase_crossovers_hz(loop, f_min_hz=10.0):
 
 
 def gain_margin_db(loop, f_min_hz=10.0):
-    """Gain margin above crossover: smallest -20 log10 |L| over the phase crossovers
+    """Gain margin above crossover: smallest -20 log10 abs(L) over the phase crossovers
     above the gain-crossover frequency [dB] (inf if there are none).
 
     The loop of (3)/(4) also crosses -180 deg below crossover (integral action of the
@@ -308,7 +308,7 @@ def gain_margin_db(loop, f_min_hz=10.0):
 
 
 def peak_gain_db(loop, f_lo_hz, f_hi_hz, n=2000):
-    """(peak |L| in dB, frequency in Hz) of the loop gain over [f_lo_hz, f_hi_hz]."""
+    """(peak abs(L) in dB, frequency in Hz) of the loop gain over [f_lo_hz, f_hi_hz]."""
     f = np.linspace(f_lo_hz, f_hi_hz, n)
     g = 20 * np.log10(np.abs(frequency_response(loop, f)))
     i = int(np.argmax(g))

@@ -66,7 +66,7 @@ def _fmt(x):
 
 
 def escape(text):
-    """Escape the column separator so |x| inside a cell does not split the table."""
+    """Escape the column separator so that abs bars inside a cell do not split the table."""
     return str(text).replace("|", "\\|")
 
 

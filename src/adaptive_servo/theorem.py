@@ -2,8 +2,8 @@
 
 With e_k = lambda_k - lambda*, the update (31) gives the scalar time-varying system
 e_{k+1} = (1 - mu x_{k-1}^2) e_k + mu q_k (32), q_k = x_{k-1} y*_k / 2 (33).  Under
-gamma = max x_k^2 (35), sum_{i=k+1}^{k+h} x_i^2 >= delta for all k (36) and |q_k| <= M
-(37), every 0 < mu < 1/gamma (38) gives lim |e_k| <= N(mu) = M mu e^{delta mu} /
+gamma = max x_k^2 (35), sum_{i=k+1}^{k+h} x_i^2 >= delta for all k (36) and abs(q_k) <= M
+(37), every 0 < mu < 1/gamma (38) gives lim abs(e_k) <= N(mu) = M mu e^{delta mu} /
 (1 - e^{-delta mu / h}) (39).
 """
 
@@ -78,7 +78,7 @@ def bound_limit(M, delta, h):
 
 
 def m_bound(x, lam_star):
-    """Right side of (41): sqrt(gamma) max_k |y*_k| / 2, with y* of (42)."""
+    """Right side of (41): sqrt(gamma) max_k abs(y*_k) / 2, with y* of (42)."""
     x = finite_array("x", x, ndim=1)
     lam_star = in_range("lam_star", lam_star, -1.0, 1.0)
     y_star = x[2:] - 2 * lam_star * x[1:-1] + x[:-2]
@@ -86,7 +86,7 @@ def m_bound(x, lam_star):
 
 
 def y_star_bound(amplitudes, tones_hz, f_r_hz, Ts):
-    """Right side of (46): sum_i 2 |a_i| |cos(w_i Ts) - cos(w_r Ts)|."""
+    """Right side of (46): sum_i 2 abs(a_i) abs(cos(w_i Ts) - cos(w_r Ts))."""
     a = finite_array("amplitudes", amplitudes, ndim=1)
     w = 2 * np.pi * finite_array("tones_hz", tones_hz, ndim=1) * positive("Ts", Ts)
     wr = 2 * np.pi * finite("f_r_hz", f_r_hz) * Ts
@@ -94,7 +94,7 @@ def y_star_bound(amplitudes, tones_hz, f_r_hz, Ts):
 
 
 def y_star_bound_exact(amplitudes, tones_hz, lam_star, Ts):
-    """(46) with lambda* itself in place of cos(w_r Ts): sum 2|a_i||cos(w_i Ts) - lambda*|."""
+    """(46) with lambda* itself in place of cos(w_r Ts): sum 2abs(a_i)abs(cos(w_i Ts) - lambda*)."""
     a = finite_array("amplitudes", amplitudes, ndim=1)
     w = 2 * np.pi * finite_array("tones_hz", tones_hz, ndim=1) * positive("Ts", Ts)
     return float(np.sum(2 * np.abs(a) * np.abs(np.cos(w) - lam_star)))
@@ -103,7 +103,7 @@ def y_star_bound_exact(amplitudes, tones_hz, lam_star, Ts):
 def error_recursion(x, mu, e0, lam_star):
     """Iterate (32) directly: e_{k+1} = (1 - mu x_{k-1}^2) e_k + mu q_k, from e_2 = e0.
 
-    Returns e_k after each sample k >= 2, aligned with :func:`estimator.lms` output[2:].
+    Returns e_k after each sample k >= 2, aligned with :func:`adaptive_servo.estimator.lms` output[2:].
     """
     x = finite_array("x", x, ndim=1)
     qk = q(x, lam_star)

@@ -1,0 +1,27 @@
+"""Every chapter produces identical numbers on two runs: one stochastic chapter, run twice."""
+
+import pathlib
+
+import nbformat
+from nbclient import NotebookClient
+
+BOOK = pathlib.Path(__file__).resolve().parent.parent / "book"
+
+
+def printed_output(name):
+    nb = nbformat.read(BOOK / name, as_version=4)
+    NotebookClient(nb, timeout=300, kernel_name="python3",
+                   resources={"metadata": {"path": str(BOOK)}}).execute()
+    texts = []
+    for cell in nb.cells:
+        for out in cell.get("outputs", []):
+            if out.get("output_type") == "stream" and out.get("name") == "stdout":
+                texts.append(out["text"])
+            elif "data" in out and "text/markdown" in out["data"]:
+                texts.append(out["data"]["text/markdown"])
+    return texts
+
+
+def test_lms_chapter_is_deterministic():
+    first, second = printed_output("lms_convergence.ipynb"), printed_output("lms_convergence.ipynb")
+    assert first and first == second
