@@ -7,7 +7,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed-stamp
 NOTEBOOKS := $(wildcard book/*.ipynb)
 
-.PHONY: book test unit nbval strip clean venv bench
+.PHONY: book test unit nbval strip clean venv bench check-html
 
 venv: $(STAMP)
 
@@ -44,3 +44,12 @@ bench: $(STAMP)
 	$(BIN)/python -m pip install --quiet -e '.[book,bench]'
 	$(BIN)/python benchmarks/bench_kernels.py
 	$(BIN)/python benchmarks/time_chapters.py
+
+# Open every built page in headless Chromium: fails on JavaScript errors, images that do
+# not load and unrendered math; screenshots go to _build/screenshots/.  Installs
+# Debian's chromium and chromium-driver when they are missing (needs root, as in CI).
+check-html: book
+	$(BIN)/python -m pip install --quiet -e '.[book,check]'
+	test -x /usr/bin/chromium -a -x /usr/bin/chromedriver || \
+	  (apt-get update -qq && apt-get install -y -qq chromium chromium-driver)
+	$(BIN)/python .ci/check_html.py

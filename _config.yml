@@ -13,6 +13,7 @@ exclude_patterns:
   - tests
   - benchmarks
   - README.md
+  - book/_ext
 
 execute:
   execute_notebooks: force
@@ -45,6 +46,9 @@ sphinx:
     - sphinx_exercise
     - sphinx.ext.autodoc
     - sphinx.ext.napoleon
+    - sphinx-mathjax-offline
+  local_extensions:
+    theme_fixes: book/_ext
   config:
     autodoc_member_order: bysource
     autodoc_typehints: none
