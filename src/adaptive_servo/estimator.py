@@ -92,19 +92,24 @@ def frequency_hz(lam, Ts):
 def lambda_of(f_hz, Ts):
     """lambda = cos(2 pi f Ts), eq. (22), the coefficient that nulls f_hz."""
     Ts = positive("Ts", Ts)
-    return np.cos(2 * np.pi * np.asarray(f_hz, float) * Ts)
+    return np.cos(2 * np.pi * finite_array("f_hz", f_hz, ndim=(0, 1)) * Ts)
 
 
 def autocorrelation(x, max_lag=2):
     """Biased sample autocorrelation R(l) = (1/n) sum_k x_k x_{k-l}, l = 0..max_lag (19)."""
     x = finite_array("x", x, ndim=1)
     n = x.size
+    if not 0 <= int(max_lag) < n:
+        raise ValueError(f"max_lag must be an integer in [0, {n - 1}], got {max_lag!r}")
     return np.array([np.dot(x[l:], x[:n - l]) / n for l in range(int(max_lag) + 1)])
 
 
 def cost(lam, R):
     """J(lambda) = 4 lam^2 R(0) - 8 lam R(1) + 2 R(0) + 2 R(2), eq. (20)."""
-    lam = np.asarray(lam, float)
+    lam = finite_array("lam", lam, ndim=(0, 1))
+    R = finite_array("R", R, ndim=1)
+    if R.size < 3:
+        raise ValueError(f"R must hold R(0), R(1), R(2), got {R.size} values")
     return 4 * lam**2 * R[0] - 8 * lam * R[1] + 2 * R[0] + 2 * R[2]
 
 
@@ -264,8 +269,11 @@ def _lms_tiles(x, mu, lam0, write, out, final, rows, steps):
 
 def theorem1_step_limit(x):
     """1/gamma with gamma = max abs(x_k)^2, eq. (35): Theorem 1 needs 0 < mu < 1/gamma (38)."""
-    x = np.asarray(x, float)
-    return 1.0 / np.max(x * x)
+    x = finite_array("x", x, ndim=(1, 2))
+    peak = np.max(x * x)
+    if peak == 0:
+        raise ValueError("x must not be identically zero (gamma = 0)")
+    return 1.0 / peak
 
 
 def lms(x, mu, lam0=0.0, *, every=1, final_only=False, out=None):

@@ -15,7 +15,7 @@ from scipy import signal
 from numba import njit
 
 from . import estimator, hdd, paper
-from ._checks import positive
+from ._checks import below_nyquist, finite_array, positive
 
 PES_COUNTS_PER_UNIT = 2.0**15
 """DSP scaling of the PES: counts per unit of the model's position (a Q15 fixed-point
@@ -132,8 +132,15 @@ def tone_responses(record, tones_hz, Ts, amplitude=1.0):
     closed-loop transfer from the zero-phase tones of (10) to the signal.  Exact for a
     noise-free steady state; noise averages out with the record length.
     """
+    record = finite_array("record", record, ndim=1)
+    Ts = positive("Ts", Ts)
+    tones = finite_array("tones_hz", tones_hz, ndim=1)
+    for i, f in enumerate(tones):
+        below_nyquist(f"tones_hz[{i}]", f, Ts)
+    if record.size < 2 * tones.size:
+        raise ValueError(f"record must hold at least 2 samples per tone ({2 * tones.size}), got {record.size}")
     k = np.arange(len(record))
-    w = 2 * np.pi * np.asarray(tones_hz, float) * Ts
+    w = 2 * np.pi * tones * Ts
     A = np.hstack([np.cos(np.outer(k, w)), -np.sin(np.outer(k, w))])
     coef, *_ = np.linalg.lstsq(A, np.asarray(record, float), rcond=None)
     n = w.size
@@ -147,7 +154,10 @@ def open_loop_from_closed(T_tones, C_tones):
     its firmware.  Used to remove the closed-loop bias of lambda* (Part III study).
     """
     T_tones = np.asarray(T_tones, complex)
-    return -T_tones / (1 + np.asarray(C_tones, complex) * T_tones)
+    C_tones = np.asarray(C_tones, complex)
+    if T_tones.shape != C_tones.shape:
+        raise ValueError(f"T_tones and C_tones must have one shape, got {T_tones.shape} and {C_tones.shape}")
+    return -T_tones / (1 + C_tones * T_tones)
 
 
 def corrected_estimate_hz(run, scenario, amplitude=1.0):
@@ -203,8 +213,12 @@ def simulate_drift(scenario, f1_hz, f2_hz, block=227, seed=0, amplitude=1.0):
     samples (the state keeps its physical meaning across the switch).  Returns a
     :class:`Run` (PES and band-passed PES in counts, settle 2000 samples)."""
     from . import fleet
-    f1_hz = np.asarray(f1_hz, float)
-    f2_hz = np.asarray(f2_hz, float)
+    f1_hz = finite_array("f1_hz", f1_hz, ndim=1)
+    f2_hz = finite_array("f2_hz", f2_hz, ndim=1)
+    if f1_hz.shape != f2_hz.shape:
+        raise ValueError(f"f1_hz and f2_hz must have one shape, got {f1_hz.shape} and {f2_hz.shape}")
+    if int(block) < 1:
+        raise ValueError(f"block must be an integer >= 1, got {block!r}")
     n = f1_hz.size
     Ts = scenario.Ts
     starts = np.arange(0, n, int(block))
@@ -228,6 +242,13 @@ def fft_peak_track(x, Ts, n_fft, hop, f_lo_hz, f_hi_hz):
     interpolation of the log magnitude (the scheme of FFT notch trackers in flight
     controllers).  Returns (sample index at the end of each frame, frequency in Hz).
     """
+    x = finite_array("x", x, ndim=1)
+    if not 8 <= int(n_fft) <= x.size:
+        raise ValueError(f"n_fft must be an integer in [8, {x.size}], got {n_fft!r}")
+    if int(hop) < 1:
+        raise ValueError(f"hop must be an integer >= 1, got {hop!r}")
+    if not 0 <= f_lo_hz < f_hi_hz <= 0.5 / positive("Ts", Ts):
+        raise ValueError(f"need 0 <= f_lo_hz < f_hi_hz <= Nyquist, got [{f_lo_hz}, {f_hi_hz}]")
     win = np.hanning(n_fft)
     freqs = np.fft.rfftfreq(n_fft, Ts)
     band = np.nonzero((freqs >= f_lo_hz) & (freqs <= f_hi_hz))[0]

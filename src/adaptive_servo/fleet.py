@@ -11,7 +11,26 @@ import numpy as np
 import scipy.linalg
 
 from . import hdd, notch, paper
+from ._checks import finite_array
 from .lti import frequency_response
+
+
+def _mode_arrays(f1_hz, f2_hz, xi1, xi2, Ts):
+    """Validated (f1, f2) arrays of one length, below Nyquist, with positive dampings."""
+    f1 = finite_array("f1_hz", f1_hz, ndim=1)
+    f2 = finite_array("f2_hz", f2_hz, ndim=1)
+    for name, arr in (("f2_hz", f2), ("xi1", np.broadcast_to(xi1, f1.shape)),
+                      ("xi2", np.broadcast_to(xi2, f1.shape))):
+        if np.shape(arr) != f1.shape:
+            raise ValueError(f"{name} must have the shape of f1_hz {f1.shape}, got {np.shape(arr)}")
+    nyq = 0.5 / Ts
+    for name, arr in (("f1_hz", f1), ("f2_hz", f2)):
+        if np.any(arr <= 0) or np.any(arr >= nyq):
+            raise ValueError(f"{name} must lie in (0, {nyq:g}) Hz")
+    for name, arr in (("xi1", xi1), ("xi2", xi2)):
+        if np.any(~np.isfinite(np.asarray(arr, float))) or np.any(np.asarray(arr, float) <= 0):
+            raise ValueError(f"{name} must be > 0 (mode damping)")
+    return f1, f2
 
 
 def _zoh_delay_term(p, r, zinv, Ts, Td):
@@ -28,11 +47,13 @@ def plant_response(f1_hz, f2_hz, xi1, xi2, f_hz, Ka=paper.KA, Ts=paper.TS, Td=pa
     P(s) = Ka/s^2 M1(s) M2(s) = Ka/s^2 + B/s + sum_i r_i/(s - p_i); each term is sampled
     exactly with the ZOH and the delay Td, so the result equals ``hdd.plant`` (tested).
     """
-    w1 = 2 * np.pi * np.asarray(f1_hz, float)[:, None]
-    w2 = 2 * np.pi * np.asarray(f2_hz, float)[:, None]
+    f1_hz, f2_hz = _mode_arrays(f1_hz, f2_hz, xi1, xi2, Ts)
+    f = finite_array("f_hz", f_hz, ndim=1)
+    w1 = 2 * np.pi * f1_hz[:, None]
+    w2 = 2 * np.pi * f2_hz[:, None]
     z1 = np.asarray(xi1, float)[:, None] * np.ones_like(w1)
     z2 = np.asarray(xi2, float)[:, None] * np.ones_like(w2)
-    zinv = np.exp(-2j * np.pi * np.asarray(f_hz, float) * Ts)[None, :]
+    zinv = np.exp(-2j * np.pi * f * Ts)[None, :]
     # double integrator Ka/s^2 with delay (closed form of eq. (2), position output)
     g0 = np.array([(Ts - Td) ** 2 / 2, Ts - Td])
     g1 = np.array([(2 * Ts - Td) * Td / 2, Td])
@@ -102,6 +123,7 @@ def closed_loop_system(f1_hz, f2_hz, xi1, xi2, notches=(), Ka=paper.KA, Ts=paper
     added to the measured position.  Returns (M, Be, Bd, Cp, Dp) with
     z(k+1) = M z(k) + Be e(k) + Bd d(k) and PES(k) = Cp z(k) + Dp d(k).
     """
+    f1_hz, f2_hz = _mode_arrays(f1_hz, f2_hz, xi1, xi2, Ts)
     n = len(f1_hz)
     A, Bv = _continuous_actuator(f1_hz, f2_hz, xi1, xi2, Ka)
     Phi, _ = _zoh_pairs(A, Bv, Ts)
@@ -159,7 +181,10 @@ def closed_loop_radius(f1_hz, f2_hz, xi1, xi2, notches=(), Ka=paper.KA, Ts=paper
 def loop_metrics(L, f_hz):
     """Crossover [Hz], phase margin [deg] and gain margin above crossover [dB] of each row
     of sampled loop gains L (drives, len(f_hz)), by interpolation on the grid."""
-    f = np.asarray(f_hz, float)
+    f = finite_array("f_hz", f_hz, ndim=1)
+    L = np.asarray(L, complex)
+    if L.ndim != 2 or L.shape[1] != f.size:
+        raise ValueError(f"L must have shape (drives, {f.size}), got {L.shape}")
     mag = np.log(np.abs(L))
     n = L.shape[0]
     fc = np.full(n, np.nan)
@@ -190,9 +215,11 @@ def controller_response(f_hz, Ts=paper.TS, Td=paper.TD):
 
 def notch_response(b, a, f_hz, Ts=paper.TS):
     """Batched notch response: b, a of shape (drives, 3) -> (drives, len(f_hz))."""
-    zinv = np.exp(-2j * np.pi * np.asarray(f_hz, float) * Ts)[None, :]
-    b = np.atleast_2d(b)
-    a = np.atleast_2d(a)
+    zinv = np.exp(-2j * np.pi * finite_array("f_hz", f_hz, ndim=(0, 1)) * Ts)[None, :]
+    b = np.atleast_2d(finite_array("b", b, ndim=(1, 2)))
+    a = np.atleast_2d(finite_array("a", a, ndim=(1, 2)))
+    if b.shape[1] != 3 or a.shape != b.shape:
+        raise ValueError(f"b and a must be biquads of shape (drives, 3), got {b.shape} and {a.shape}")
     return ((b[:, :1] + b[:, 1:2] * zinv + b[:, 2:3] * zinv**2)
             / (a[:, :1] + a[:, 1:2] * zinv + a[:, 2:3] * zinv**2))
 

@@ -146,6 +146,7 @@ def mean_condition_exact(P, f_hz, Ts, mu, V):
 
 def mu_limit_mean_exact(P, f_hz, Ts, V):
     """Largest mu for which the averaged system (14) is stable (from (16)-(17)), or 0."""
+    V = positive("V", V)
     X = float(np.real(P))
     if X <= 0:
         return 0.0
@@ -162,12 +163,14 @@ def mean_condition(P, mu, V):
 
     These drop a term of (17); see :func:`mean_condition_exact` for the full conditions.
     """
+    mu, V = positive("mu", mu), positive("V", V)
     X = np.real(P)
     return bool(X > 0 and 0 < mu < 2 / (X * V * V))
 
 
 def mu_max_mean(P, V):
     """Upper step-size limit of (20), 2/(X V^2) (inf-free: raises if X <= 0)."""
+    V = positive("V", V)
     X = float(np.real(P))
     if X <= 0:
         raise ValueError(f"Re P must be > 0 for (20) to give a limit, got {X:g}")
@@ -358,7 +361,7 @@ def simulate(Gu, Gd, d, v, mu, *, w_init=(0.0, 0.0), w_true=(0.0, 0.0), start=0,
 def disturbance_output(Gd, d):
     """Gd d along the last axis (LTI, independent of the adaptation), from zero state."""
     b, a = tf_coefficients(Gd)
-    return signal.lfilter(b, a, np.atleast_2d(d), axis=-1)
+    return signal.lfilter(b, a, np.atleast_2d(finite_array("d", d, ndim=(1, 2))), axis=-1)
 
 
 def filtered_reference(Gu_hat, d):
@@ -406,7 +409,11 @@ def tone(f_hz, Ts, n, phase=0.0, amplitude=1.0):
 
 def chirp(f0_hz, f1_hz, duration_s, Ts):
     """Linear chirp cos(phase(t)) from f0 to f1 over duration_s, and its frequency track."""
-    t = np.arange(int(round(duration_s / positive("Ts", Ts)))) * Ts
+    Ts = positive("Ts", Ts)
+    duration_s = positive("duration_s", duration_s)
+    below_nyquist("f0_hz", f0_hz, Ts)
+    below_nyquist("f1_hz", f1_hz, Ts)
+    t = np.arange(int(round(duration_s / Ts))) * Ts
     f = f0_hz + (f1_hz - f0_hz) * t / duration_s
     phase = 2 * np.pi * (f0_hz * t + 0.5 * (f1_hz - f0_hz) * t * t / duration_s)
     return np.cos(phase), f
@@ -423,6 +430,9 @@ def transition_matrix(Gu, d, v, mu, *, normalised=False, update_sign=-1):
     """
     d = finite_array("d", d, ndim=1)
     v = finite_array("v", v, ndim=1)
+    if v.shape != d.shape:
+        raise ValueError(f"v must have the shape of d {d.shape}, got {v.shape}")
+    mu = positive("mu", mu)
     Au, Bu, Cu, Du = ss_arrays(Gu)
     nu = Au.shape[0]
     Phi = np.eye(2 + nu)
@@ -447,6 +457,8 @@ def floquet_radius(Gu, Gu_hat, f_hz, Ts, mu, *, normalised=False, update_sign=-1
     converges (exactly, for the noise-free tone), > 1 that it diverges.
     """
     from fractions import Fraction
+    positive("mu", mu)
+    _omega_T(f_hz, Ts)
     period = Fraction(float(f_hz) * float(Ts)).limit_denominator(600).denominator
     k = np.arange(-1, period)
     d = np.cos(2 * np.pi * f_hz * Ts * k + phase)
@@ -462,7 +474,10 @@ def model_for_ratio(Gu, P, f_hz, Ts):
     Lets a study place P anywhere in the complex plane without designing a plant model;
     only the value at the excitation frequency matters for a pure tone.
     """
-    return two_tap(frequency_response(Gu, f_hz) / complex(P), f_hz, Ts)
+    P = complex(P)
+    if not np.isfinite(P) or P == 0:
+        raise ValueError(f"P must be a finite nonzero complex number, got {P!r}")
+    return two_tap(frequency_response(Gu, f_hz) / P, f_hz, Ts)
 
 
 def ratio_model(Gu, P, f_hz, Ts):
@@ -478,6 +493,10 @@ def exact_mu_limit(Gu, Gu_hat, f_hz, Ts, *, normalised=False, lo=1e-5, hi=1e3, i
     is unstable, ``hi`` if ``hi`` is still stable).  Units of mu are those of
     :func:`simulate` (normalised or not).
     """
+    lo, hi = positive("lo", lo), positive("hi", hi)
+    if hi <= lo:
+        raise ValueError(f"hi must exceed lo, got lo={lo:g}, hi={hi:g}")
+
     def unstable(mu):
         return floquet_radius(Gu, Gu_hat, f_hz, Ts, mu, normalised=normalised) >= 1.0
     if unstable(lo):
@@ -522,8 +541,12 @@ def convergence_map(Gu, Gd, f_hz, Ts, phases_deg, mu_v2, *, magnitude=1.0, seeds
     'stats', the grid, 'V' and the exact per-sample Floquet radius 'rho' (n_phase, n_mu).
     For ``normalised=True`` the step size axis is mu itself (28) rather than mu V^2.
     """
-    phases = np.asarray(phases_deg, float)
-    mus = np.asarray(mu_v2, float)
+    phases = finite_array("phases_deg", phases_deg, ndim=1)
+    mus = finite_array("mu_v2", mu_v2, ndim=1)
+    if np.any(mus <= 0):
+        raise ValueError("mu_v2 must contain only step sizes > 0")
+    if int(seeds) < 1:
+        raise ValueError(f"seeds must be an integer >= 1, got {seeds!r}")
     rng = np.random.default_rng(0)
     W = np.array(ideal_compensator(Gu, Gd, f_hz, Ts))
     V = float(magnitude and abs(frequency_response(Gu, f_hz)) / magnitude)
@@ -562,6 +585,8 @@ def fit_fir(f_hz, H, order, Ts):
     order = int(order)
     if order < 0:
         raise ValueError(f"order must be >= 0, got {order}")
+    if np.shape(H) != np.shape(wT):
+        raise ValueError(f"H must have the shape of f_hz {np.shape(wT)}, got {np.shape(H)}")
     E = np.exp(-1j * np.outer(wT, np.arange(order + 1)))
     A = np.vstack([E.real, E.imag])
     rhs = np.concatenate([np.real(H), np.imag(H)])
@@ -577,6 +602,10 @@ def fit_iir(f_hz, H, nb, na, Ts, iterations=10):
     """
     wT = _omega_T(f_hz, Ts)
     H = np.asarray(H, complex)
+    if int(nb) < 0 or int(na) < 0:
+        raise ValueError(f"nb and na must be integers >= 0, got nb={nb!r}, na={na!r}")
+    if H.shape != np.shape(wT):
+        raise ValueError(f"H must have the shape of f_hz {np.shape(wT)}, got {H.shape}")
     Eb = np.exp(-1j * np.outer(wT, np.arange(nb + 1)))
     Ea = np.exp(-1j * np.outer(wT, np.arange(1, na + 1)))
     weight = np.ones_like(wT)

@@ -17,7 +17,7 @@ import scipy.linalg
 from scipy.optimize import brentq
 
 from . import paper
-from ._checks import below_nyquist, finite, in_range, positive
+from ._checks import below_nyquist, finite, finite_array, in_range, positive
 from .lti import frequency_response
 
 DEFAULT_MODES = ((paper.MODE1_HZ_ESTIMATED, 0.03), (paper.MODE2_HZ_ESTIMATED, 0.03))
@@ -32,6 +32,11 @@ crossover and margins move with it.
 # --- continuous models -----------------------------------------------------------------
 
 def _check_modes(modes, Ts=None):
+    try:
+        modes = list(modes)
+    except TypeError:
+        raise ValueError(f"modes must be a sequence of (frequency_hz, damping) pairs, "
+                         f"got {modes!r}") from None
     checked = []
     for i, mode in enumerate(modes):
         try:
@@ -194,7 +199,7 @@ def controller(estimator_gains=paper.ESTIMATOR_GAINS, feedback_gains=paper.FEEDB
 
 def estimator_poles(estimator_gains=paper.ESTIMATOR_GAINS, Ka=paper.KA, Ts=paper.TS):
     """Eigenvalues of the current estimator's error dynamics, Phi - l H Phi (3)."""
-    Lg = np.asarray(estimator_gains, float).reshape(3, 1)
+    Lg = _gain_vector("estimator_gains", estimator_gains, 3).reshape(3, 1)
     Phi, _, _ = delay_matrices(rigid_body_with_bias(Ka), Ts, 0.0)
     H = np.array([[1.0, 0.0, 0.0]])
     return np.linalg.eigvals(Phi - Lg @ H @ Phi)
@@ -203,18 +208,27 @@ def estimator_poles(estimator_gains=paper.ESTIMATOR_GAINS, Ka=paper.KA, Ts=paper
 def regulator_poles(feedback_gains=paper.FEEDBACK_GAINS, Ka=paper.KA, Ts=paper.TS,
                     Td=paper.TD):
     """Eigenvalues of the delayed rigid body (x, v, u_{k-1}) under u = -Kx x - Kv v."""
-    kx, kv = feedback_gains
+    kx, kv = _gain_vector("feedback_gains", feedback_gains, 2)
     Phi, Gamma0, Gamma1 = delay_matrices(actuator((), Ka), Ts, Td)
     K = np.array([[kx, kv]])
     A = np.block([[Phi - Gamma0 @ K, Gamma1], [-K, np.zeros((1, 1))]])
     return np.linalg.eigvals(A)
 
 
+def _gain_vector(name, gains, size):
+    g = finite_array(name, gains, ndim=1)
+    if g.shape != (size,):
+        raise ValueError(f"{name} must hold {size} values, got shape {g.shape}")
+    return g
+
+
 # --- loops --------------------------------------------------------------------------
 
 def _notch_system(b, a, Ts):
-    b = np.atleast_1d(np.asarray(b, float))
-    a = np.atleast_1d(np.asarray(a, float))
+    b = finite_array("notch b", b, ndim=1)
+    a = finite_array("notch a", a, ndim=1)
+    if a[0] == 0:
+        raise ValueError("notch a[0] must be nonzero (coefficients in powers of z^-1)")
     n = max(len(b), len(a))
     # (b, a) are in powers of z^-1; padding both to one length turns them into
     # polynomials in z with the same ratio.
@@ -255,6 +269,8 @@ def excitation_to_pes(modes=DEFAULT_MODES, notches=(), *, Ka=paper.KA, Ts=paper.
 # --- margins (frequency_response lives in lti and is re-exported here) ---------------
 
 def _f_grid(Ts, n=4000, f_min_hz=10.0):
+    if not Ts or Ts is True:
+        raise ValueError(f"sys must be discrete with a numeric dt, got dt={Ts!r}")
     return np.geomspace(f_min_hz, 0.5 / Ts * (1 - 1e-6), n)
 
 
@@ -309,6 +325,10 @@ def gain_margin_db(loop, f_min_hz=10.0):
 
 def peak_gain_db(loop, f_lo_hz, f_hi_hz, n=2000):
     """(peak abs(L) in dB, frequency in Hz) of the loop gain over [f_lo_hz, f_hi_hz]."""
+    f_lo_hz = below_nyquist("f_lo_hz", f_lo_hz, loop.dt)
+    f_hi_hz = below_nyquist("f_hi_hz", f_hi_hz, loop.dt)
+    if f_hi_hz <= f_lo_hz:
+        raise ValueError(f"f_hi_hz must exceed f_lo_hz, got [{f_lo_hz:g}, {f_hi_hz:g}]")
     f = np.linspace(f_lo_hz, f_hi_hz, n)
     g = 20 * np.log10(np.abs(frequency_response(loop, f)))
     i = int(np.argmax(g))

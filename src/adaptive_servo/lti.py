@@ -3,12 +3,12 @@
 import numpy as np
 import control
 
-from ._checks import positive
+from ._checks import finite_array, positive
 
 
 def frequency_response(sys, f_hz):
     """Complex response of a discrete SISO system at f_hz: C (zI - A)^-1 B + D, z = e^{j w Ts}."""
-    f = np.atleast_1d(np.asarray(f_hz, float))
+    f = np.atleast_1d(finite_array("f_hz", f_hz, ndim=(0, 1)))
     Ts = sys.dt
     if not Ts or Ts is True:
         raise ValueError(f"sys must be discrete with a numeric dt, got dt={Ts!r}")

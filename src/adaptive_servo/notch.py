@@ -8,7 +8,7 @@ form ``scipy.signal.lfilter``/``freqz`` take.  The depth is given in dB
 import numpy as np
 import control
 
-from ._checks import below_nyquist, finite, in_range, positive
+from ._checks import below_nyquist, finite, finite_array, in_range, positive
 
 
 def _depth_factor(depth_db):
@@ -80,15 +80,16 @@ def from_lambda(lam, Ts, depth_db, xi):
 def xi_from_coefficients(lam, beta2):
     """The damping xi that makes beta2 of (61) equal a given value, for lambda*."""
     lam = in_range("lam", lam, -1.0, 1.0, low_open=True, high_open=True)
+    beta2 = in_range("beta2", beta2, -1.0, 1.0, low_open=True, high_open=True)
     s = np.sqrt(1 - lam * lam)
     return float((1 - beta2) / (1 + beta2) / s)
 
 
 def response(b, a, f_hz, Ts):
     """Complex frequency response of (b, a) in powers of z^-1 at f_hz."""
-    zinv = np.exp(-2j * np.pi * np.asarray(f_hz, float) * positive("Ts", Ts))
-    num = np.polyval(np.asarray(b, float)[::-1], zinv)
-    den = np.polyval(np.asarray(a, float)[::-1], zinv)
+    zinv = np.exp(-2j * np.pi * finite_array("f_hz", f_hz, ndim=(0, 1)) * positive("Ts", Ts))
+    num = np.polyval(finite_array("b", b, ndim=1)[::-1], zinv)
+    den = np.polyval(finite_array("a", a, ndim=1)[::-1], zinv)
     return num / den
 
 
@@ -99,6 +100,7 @@ def phase_loss_deg(b, a, f_hz, Ts):
 
 def width_hz(b, a, Ts, level_db=-3.0, n=20001):
     """Width of the band where the notch gain is below ``level_db`` [Hz]."""
+    level_db = finite("level_db", level_db)
     f = np.linspace(0.0, 0.5 / positive("Ts", Ts), n)
     below = 20 * np.log10(np.abs(response(b, a, f, Ts))) < level_db
     if not below.any():

@@ -68,6 +68,12 @@ def bound(mu, M, delta, h):
 def bound_derivative(mu, M, delta, h):
     """dN/dmu of eq. (40): M (1 - e^{-d mu/h})^-2 e^{d mu} {(d mu + 1)(1 - e^{-d mu/h}) - (d mu/h) e^{-d mu/h}}."""
     mu = np.asarray(mu, float)
+    if np.any(~np.isfinite(mu)) or np.any(mu <= 0):
+        raise ValueError(f"mu must be > 0, got {mu!r}")
+    M = finite("M", M)
+    if M < 0:
+        raise ValueError(f"M must be >= 0, got {M!r}")
+    delta, h = positive("delta", delta), positive("h", h)
     E = np.exp(-delta * mu / h)
     return M * (1 - E) ** -2 * np.exp(delta * mu) * ((delta * mu + 1) * (1 - E) - (delta * mu / h) * E)
 
@@ -97,6 +103,7 @@ def y_star_bound_exact(amplitudes, tones_hz, lam_star, Ts):
     """(46) with lambda* itself in place of cos(w_r Ts): sum 2abs(a_i)abs(cos(w_i Ts) - lambda*)."""
     a = finite_array("amplitudes", amplitudes, ndim=1)
     w = 2 * np.pi * finite_array("tones_hz", tones_hz, ndim=1) * positive("Ts", Ts)
+    lam_star = in_range("lam_star", lam_star, -1.0, 1.0)
     return float(np.sum(2 * np.abs(a) * np.abs(np.cos(w) - lam_star)))
 
 
@@ -106,6 +113,7 @@ def error_recursion(x, mu, e0, lam_star):
     Returns e_k after each sample k >= 2, aligned with :func:`adaptive_servo.estimator.lms` output[2:].
     """
     x = finite_array("x", x, ndim=1)
+    mu = positive("mu", mu)
     qk = q(x, lam_star)
     e = finite("e0", e0)
     out = np.empty(qk.size)
@@ -118,6 +126,7 @@ def error_recursion(x, mu, e0, lam_star):
 def best_h(x, mu, lam_star=None, h_values=None):
     """The window h of (36) giving the tightest bound N(mu) for this signal and mu."""
     x = finite_array("x", x, ndim=1)
+    mu = positive("mu", mu)
     if h_values is None:
         h_values = np.unique(np.geomspace(2, min(x.size // 4, 20000), 60).astype(int))
     best = None

@@ -1,0 +1,194 @@
+"""Every public function, every relevant bad input: a clear ValueError (or TypeError)
+that names the argument.  The last test makes sure no public function is forgotten."""
+
+import inspect
+
+import numpy as np
+import pytest
+
+from adaptive_servo import (estimator, experiment, fleet, fxlms, hdd, lti, notch, paper,
+                            plotting, report, theorem)
+
+TS = paper.TS
+T2 = 1.0 / paper.FX_SAMPLING_HZ
+NAN = float("nan")
+GU, GD = fxlms.plant()
+GB = fxlms.filter_model(0.5, 40.0)
+L = hdd.open_loop()
+X = np.cos(0.7 * np.arange(200)) + 0.1 * np.sin(0.3 * np.arange(200))
+ONE = np.array([7400.0])
+
+# (function, args, kwargs, exception, fragment of the message)
+CASES = [
+    # hdd
+    (hdd.actuator, (7400.0,), {}, ValueError, "modes must be a sequence of \\(frequency_hz, damping\\) pairs"),
+    (hdd.actuator, (((7400.0, 0.0),),), {}, ValueError, "modes\\[0\\] damping must be > 0"),
+    (hdd.actuator, ((), -1.0), {}, ValueError, "Ka must be > 0"),
+    (hdd.rigid_body_with_bias, (NAN,), {}, ValueError, "Ka must be finite"),
+    (hdd.delay_matrices, (hdd.actuator(), TS, TS), {}, ValueError, "Td must lie in"),
+    (hdd.discretize_with_delay, (hdd.actuator(), 0.0, 0.0), {}, ValueError, "Ts must be > 0"),
+    (hdd.printed_eq2, (paper.KA, TS, -1e-6), {}, ValueError, "Td must lie in"),
+    (hdd.plant, (((12000.0, 0.03),),), {}, ValueError, "modes\\[0\\] frequency_hz must lie in"),
+    (hdd.controller, ((1.0, 2.0),), {}, ValueError, "estimator_gains must hold 3 values"),
+    (hdd.controller, (), {"feedback_gains": (NAN, 1.0)}, ValueError, "feedback_gains\\[0\\] must be finite"),
+    (hdd.estimator_poles, ((1.0, 2.0),), {}, ValueError, "estimator_gains must hold 3 values"),
+    (hdd.regulator_poles, ((1.0, NAN),), {}, ValueError, "feedback_gains must contain only finite"),
+    (hdd.open_loop, (), {"notches": [([1.0, NAN, 1.0], [1.0, 0.0, 0.5])]}, ValueError, "notch b must contain only finite"),
+    (hdd.open_loop, (), {"notches": [([1.0, 0.0, 1.0], [0.0, 0.0, 0.5])]}, ValueError, "notch a\\[0\\] must be nonzero"),
+    (hdd.excitation_to_pes, (), {"Td": 1.0}, ValueError, "Td must lie in"),
+    (hdd.frequency_response, (hdd.actuator(), 100.0), {}, ValueError, "sys must be discrete"),
+    (hdd.frequency_response, (L, NAN), {}, ValueError, "f_hz must contain only finite"),
+    (hdd.crossover_hz, (hdd.actuator(),), {}, ValueError, "sys must be discrete"),
+    (hdd.phase_margin_deg, (hdd.actuator(),), {}, ValueError, "sys must be discrete"),
+    (hdd.phase_crossovers_hz, (hdd.actuator(),), {}, ValueError, "sys must be discrete"),
+    (hdd.gain_margin_db, (hdd.actuator(),), {}, ValueError, "sys must be discrete"),
+    (hdd.peak_gain_db, (L, 8000.0, 7000.0), {}, ValueError, "f_hi_hz must exceed f_lo_hz"),
+    (hdd.peak_gain_db, (L, 7000.0, 12000.0), {}, ValueError, "f_hi_hz must lie in"),
+    # lti
+    (lti.frequency_response, (L, [1.0, np.inf]), {}, ValueError, "f_hz must contain only finite"),
+    (lti.zoh, (hdd.actuator(), -1.0), {}, ValueError, "Ts must be > 0"),
+    # notch
+    (notch.continuous, (0.0, -20.0, 0.3), {}, ValueError, "f_hz must be > 0"),
+    (notch.continuous, (7400.0, 0.0, 0.3), {}, ValueError, "depth_db must be < 0 dB"),
+    (notch.prewarped_omega, (12000.0, TS), {}, ValueError, "f_hz must lie in"),
+    (notch.design, (7400.0, TS, -20.0, 0.0), {}, ValueError, "xi must be > 0"),
+    (notch.design, (7400.0, TS, 5.0, 0.3), {}, ValueError, "depth_db must be < 0 dB"),
+    (notch.from_lambda, (1.5, TS, -20.0, 0.3), {}, ValueError, "lam must lie in \\(-1, 1\\)"),
+    (notch.xi_from_coefficients, (-0.5, 1.5), {}, ValueError, "beta2 must lie in"),
+    (notch.response, ([1.0, NAN], [1.0], 100.0, TS), {}, ValueError, "b must contain only finite"),
+    (notch.phase_loss_deg, ([1.0], [1.0], 100.0, 0.0), {}, ValueError, "Ts must be > 0"),
+    (notch.width_hz, ([1.0], [1.0], TS, NAN), {}, ValueError, "level_db must be finite"),
+    # estimator
+    (estimator.excitation, ([7000.0], TS, 10, 1.0, [0.0, 1.0]), {}, ValueError, "phases must have the shape"),
+    (estimator.excitation, ([7000.0], -TS, 10), {}, ValueError, "Ts must be > 0"),
+    (estimator.bandpass_gain, (7800.0, 1.2, TS), {}, ValueError, "r must lie in \\(0, 1\\)"),
+    (estimator.bandpass, (12000.0, 0.6, TS), {}, ValueError, "fc_hz must lie in"),
+    (estimator.fir_response, (-1.5, 100.0, TS), {}, ValueError, "lam must lie in"),
+    (estimator.fir_output, (X, 2.0), {}, ValueError, "lam must lie in"),
+    (estimator.frequency_hz, (-1.2, TS), {}, ValueError, "lam must lie in"),
+    (estimator.lambda_of, (NAN, TS), {}, ValueError, "f_hz must contain only finite"),
+    (estimator.autocorrelation, (X, 500), {}, ValueError, "max_lag must be an integer in"),
+    (estimator.cost, (0.1, [1.0, 0.5]), {}, ValueError, "R must hold R\\(0\\), R\\(1\\), R\\(2\\)"),
+    (estimator.lambda_star, (np.zeros(10),), {}, ValueError, "x must not be identically zero"),
+    (estimator.lambda_star_from_tones, ([1.0, 2.0], [7000.0], TS), {}, ValueError, "must have one shape"),
+    (estimator.theorem1_step_limit, (np.zeros(5),), {}, ValueError, "x must not be identically zero"),
+    (estimator.lms, (X, -1e-3), {}, ValueError, "mu must be > 0"),
+    (estimator.lms, (X[:2], 1e-3), {}, ValueError, "x must hold at least 3 samples"),
+    (estimator.lms, (np.array(["a", "b", "c"]), 1e-3), {}, TypeError, "x must be a real numeric array"),
+    # theorem
+    (theorem.q, (X, -1.5), {}, ValueError, "lam_star must lie in"),
+    (theorem.excitation_level, (X, 0), {}, ValueError, "h must be an integer in"),
+    (theorem.measure, (X, 10_000), {}, ValueError, "h must be an integer in"),
+    (theorem.bound, (0.0, 1.0, 1.0, 10), {}, ValueError, "mu must be > 0"),
+    (theorem.bound_derivative, (1e-3, -1.0, 1.0, 10), {}, ValueError, "M must be >= 0"),
+    (theorem.bound_limit, (1.0, 0.0, 10), {}, ValueError, "delta must be > 0"),
+    (theorem.m_bound, (X, 3.0), {}, ValueError, "lam_star must lie in"),
+    (theorem.y_star_bound, ([1.0], [7000.0], NAN, TS), {}, ValueError, "f_r_hz must be finite"),
+    (theorem.y_star_bound_exact, ([1.0], [7000.0], 2.0, TS), {}, ValueError, "lam_star must lie in"),
+    (theorem.error_recursion, (X, 0.0, 0.1, 0.2), {}, ValueError, "mu must be > 0"),
+    (theorem.best_h, (X, -1.0), {}, ValueError, "mu must be > 0"),
+    # experiment
+    (experiment.simulate, (experiment.MODE1, 0), {}, ValueError, "n must be > 0"),
+    (experiment.tone_responses, (X, [7000.0, 20000.0], TS), {}, ValueError, "tones_hz\\[1\\] must lie in"),
+    (experiment.tone_responses, (X[:3], [7000.0, 7100.0], TS), {}, ValueError, "record must hold at least"),
+    (experiment.open_loop_from_closed, ([1.0, 2.0], [1.0]), {}, ValueError, "must have one shape"),
+    (experiment.simulate_drift, (experiment.MODE1, [7400.0] * 3, [10050.0] * 2), {}, ValueError, "must have one shape"),
+    (experiment.fft_peak_track, (X, TS, 4, 10, 100.0, 200.0), {}, ValueError, "n_fft must be an integer in"),
+    (experiment.fft_peak_track, (X, TS, 64, 10, 300.0, 200.0), {}, ValueError, "need 0 <= f_lo_hz < f_hi_hz"),
+    # fleet
+    (fleet.plant_response, (ONE, [10050.0, 1.0], 0.03, 0.03, [100.0]), {}, ValueError, "f2_hz must have the shape"),
+    (fleet.plant_response, (ONE, [12000.0], 0.03, 0.03, [100.0]), {}, ValueError, "f2_hz must lie in"),
+    (fleet.plant_response, (ONE, [10050.0], 0.0, 0.03, [100.0]), {}, ValueError, "xi1 must be > 0"),
+    (fleet.closed_loop_system, (ONE, [10050.0], 0.03, -0.1), {}, ValueError, "xi2 must be > 0"),
+    (fleet.closed_loop_radius, ([NAN], [10050.0], 0.03, 0.03), {}, ValueError, "f1_hz must contain only finite"),
+    (fleet.loop_metrics, (np.ones((2, 3)), [1.0, 2.0]), {}, ValueError, "L must have shape"),
+    (fleet.controller_response, ([NAN],), {}, ValueError, "f_hz must contain only finite"),
+    (fleet.notch_response, (np.ones((1, 2)), np.ones((1, 2)), [100.0]), {}, ValueError, "biquads of shape"),
+    (fleet.notches_from_lambda, ([1.5],), {}, ValueError, "lam must lie in"),
+    # fxlms
+    (fxlms.second_order, (0.7, 0.0), {}, ValueError, "fn_hz must be > 0"),
+    (fxlms.plant, (), {"tau": -1.0}, ValueError, "tau must be > 0"),
+    (fxlms.filter_model, (0.5, 40.0, 0.0), {}, ValueError, "Ts must be > 0"),
+    (fxlms.two_tap, (1.0, 300.0, T2), {}, ValueError, "f_hz must lie in \\(0, 300\\)"),
+    (fxlms.ideal_compensator, (GU, GD, -1.0, T2), {}, ValueError, "f_hz must lie in"),
+    (fxlms.ratio, (GU, GB, NAN), {}, ValueError, "f_hz must contain only finite"),
+    (fxlms.phase_ratio_deg, (GU, GB, 48.0, 1e-3), {}, ValueError, "Gu must be sampled with Ts"),
+    (fxlms.mean_matrix, (1.0, 48.0, T2, -1.0, 1.0), {}, ValueError, "mu must be > 0"),
+    (fxlms.mean_spectral_radius, (1.0, 48.0, T2, 0.1, 0.0), {}, ValueError, "V must be > 0"),
+    (fxlms.characteristic_coefficients, (1.0, 400.0, T2, 0.1, 1.0), {}, ValueError, "f_hz must lie in"),
+    (fxlms.mean_condition_exact, (1.0, 48.0, T2, 0.0, 1.0), {}, ValueError, "mu must be > 0"),
+    (fxlms.mu_limit_mean_exact, (1.0, 48.0, T2, 0.0), {}, ValueError, "V must be > 0"),
+    (fxlms.mean_condition, (1.0, -0.1, 1.0), {}, ValueError, "mu must be > 0"),
+    (fxlms.mu_max_mean, (-1.0, 1.0), {}, ValueError, "Re P must be > 0"),
+    (fxlms.absolute_phase_condition, (1.0, 0.0, T2), {}, ValueError, "f_hz must lie in"),
+    (fxlms.mu_max_absolute, (1.0, 0.0), {}, ValueError, "V must be > 0"),
+    (fxlms.mu_max_normalised, (-0.5j - 0.1,), {}, ValueError, "Re P must be > 0"),
+    (fxlms.q2, ([1.0, NAN, 1.0], 1.0, 48.0, T2, 0.1), {}, ValueError, "v must contain only finite"),
+    (fxlms.simulate, (GU, GD, np.ones(10), np.ones(10), 0.0), {}, ValueError, "mu must be > 0"),
+    (fxlms.simulate, (GU, GD, np.ones(10), np.ones(10), 0.1), {"noise": np.ones(3)}, ValueError, "noise must have the shape"),
+    (fxlms.disturbance_output, (GD, [1.0, NAN]), {}, ValueError, "d must contain only finite"),
+    (fxlms.filtered_reference, (GB, [[[1.0]]]), {}, ValueError, "d must have ndim"),
+    (fxlms.tone, (400.0, T2, 10), {}, ValueError, "f_hz must lie in"),
+    (fxlms.chirp, (1.0, 40.0, 0.0, T2), {}, ValueError, "duration_s must be > 0"),
+    (fxlms.chirp, (1.0, 400.0, 10.0, T2), {}, ValueError, "f1_hz must lie in"),
+    (fxlms.transition_matrix, (GU, np.ones(5), np.ones(4), 0.1), {}, ValueError, "v must have the shape of d"),
+    (fxlms.floquet_radius, (GU, GB, 48.0, T2, -0.1), {}, ValueError, "mu must be > 0"),
+    (fxlms.model_for_ratio, (GU, 0.0, 48.0, T2), {}, ValueError, "P must be a finite nonzero"),
+    (fxlms.ratio_model, (GU, complex(NAN), 48.0, T2), {}, ValueError, "P must be a finite nonzero"),
+    (fxlms.exact_mu_limit, (GU, GB, 48.0, T2), {"lo": 1.0, "hi": 0.5}, ValueError, "hi must exceed lo"),
+    (fxlms.convergence_map, (GU, GD, 48.0, T2, [0.0], [-1.0]), {}, ValueError, "mu_v2 must contain only step sizes > 0"),
+    (fxlms.fit_fir, ([10.0, 20.0], [1.0], 2, T2), {}, ValueError, "H must have the shape of f_hz"),
+    (fxlms.fit_fir, ([10.0], [1.0], -1, T2), {}, ValueError, "order must be >= 0"),
+    (fxlms.fit_iir, ([10.0], [1.0], -1, 1, T2), {}, ValueError, "nb and na must be integers >= 0"),
+    (fxlms.response, ([1.0], [1.0], 300.0, T2), {}, ValueError, "f_hz must lie in"),
+    # report
+    (report.Comparison, ("x", "s", 1.0, 1.0, 0.1), {"expect": "perhaps"}, ValueError, "expect must be 'agree' or 'differ'"),
+]
+
+# Public names that take no user numbers (systems, results of other functions, strings) or
+# only draw: each with the reason it has no bad-input row.
+EXEMPT = {
+    "hdd.is_stable": "takes a control system; nothing numeric to validate",
+    "hdd.closed_loop_stable": "takes a control system",
+    "lti.ss_arrays": "converts a control system",
+    "fxlms.tf_coefficients": "converts a control system",
+    "fxlms.ideal_filter": "takes control systems; raises for an unstable inverse (tested in test_fxlms)",
+    "fxlms.classify": "takes statistics returned by simulate",
+    "experiment.printed_bpf": "takes a dictionary of printed constants from paper.py",
+    "experiment.noise_to_pes": "takes a Noise record and a Generator; used by simulate",
+    "experiment.tone_amplitudes": "takes a Scenario",
+    "experiment.predicted_lambda_star": "takes a Scenario",
+    "experiment.corrected_estimate_hz": "takes a Run returned by simulate",
+    "report.escape": "formats any text",
+    "report.markdown": "formats Comparison rows",
+    "report.assert_all": "checks Comparison rows (tested in test_report)",
+    "plotting.use_book_style": "presentation only",
+    "plotting.bode_axes": "presentation only",
+    "plotting.bode": "presentation only",
+    "plotting.mark_frequency": "presentation only",
+}
+
+
+@pytest.mark.parametrize("func, args, kwargs, exc, fragment", CASES,
+                         ids=[f"{c[0].__module__.split('.')[-1]}.{c[0].__name__}-{i}" for i, c in enumerate(CASES)])
+def test_bad_input_raises_a_clear_error(func, args, kwargs, exc, fragment):
+    with pytest.raises(exc, match=fragment):
+        func(*args, **kwargs)
+
+
+def _public_functions():
+    for module in (hdd, lti, notch, estimator, theorem, experiment, fleet, fxlms, report, plotting):
+        short = module.__name__.split(".")[-1]
+        for name, obj in vars(module).items():
+            if name.startswith("_") or not callable(obj) or inspect.isclass(obj) and name != "Comparison":
+                continue
+            if getattr(obj, "__module__", None) != module.__name__ and not (short == "hdd" and name == "frequency_response"):
+                continue
+            yield f"{short}.{name}"
+
+
+def test_every_public_function_has_a_bad_input_case_or_a_reason():
+    covered = {f"{c[0].__module__.split('.')[-1]}.{c[0].__name__}" for c in CASES}
+    covered |= {"hdd.frequency_response"} if any(c[0] is hdd.frequency_response for c in CASES) else set()
+    missing = sorted(set(_public_functions()) - covered - set(EXEMPT))
+    assert not missing, f"public functions without a bad-input case: {missing}"
