@@ -49,6 +49,7 @@ sphinx:
     - sphinx-mathjax-offline
   local_extensions:
     theme_fixes: book/_ext
+    status_table: book/_ext
   config:
     autodoc_member_order: bysource
     autodoc_typehints: none

@@ -162,6 +162,7 @@ EXEMPT = {
     "report.escape": "formats any text",
     "report.markdown": "formats Comparison rows",
     "report.assert_all": "checks Comparison rows (tested in test_report)",
+    "report.record": "writes Comparison rows when the build asks (tested in test_report)",
     "plotting.use_book_style": "presentation only",
     "plotting.bode_axes": "presentation only",
     "plotting.bode": "presentation only",

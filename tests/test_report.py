@@ -44,3 +44,15 @@ def test_pipes_in_cells_are_escaped():
     text = report.markdown([report.Comparison("|H| at fc", "eq. (12)", 1.0, 1.0, 0.1, why="|a| < 1")])
     row = text.splitlines()[2]
     assert row.count("|") - row.count("\\|") == 9
+
+
+def test_rows_are_recorded_for_the_status_table_only_when_asked(tmp_path, monkeypatch):
+    import json
+    rows = [report.Comparison("a", "Fig. 1", 1.0, 1.0, 0.1),
+            report.Comparison("b", "eq. (2)", 2.0, 3.0, 0.1, expect="differ", why="typo")]
+    monkeypatch.delenv(report.STATUS_DIR_ENV, raising=False)
+    assert report.record(rows, "chapter") is None
+    monkeypatch.setenv(report.STATUS_DIR_ENV, str(tmp_path))
+    report.assert_all(rows, chapter="chapter")
+    data = json.loads((tmp_path / "chapter.json").read_text())
+    assert [d["verdict"] for d in data] == ["agrees", "differs (explained)"] and all(d["ok"] for d in data)

@@ -7,7 +7,16 @@ reproduction drifts outside its stated tolerance.
 
 from dataclasses import dataclass
 
+import json
+import os
+import pathlib
+
 import numpy as np
+
+STATUS_DIR_ENV = "ADAPTIVE_SERVO_STATUS_DIR"
+"""When this environment variable names a folder, :func:`assert_all` records every
+chapter's rows there (one JSON file per chapter).  The book build sets it, and the
+intro's reproduction-status table is generated from what the chapters asserted."""
 
 
 @dataclass(frozen=True)
@@ -81,8 +90,28 @@ def markdown(rows):
     return head + body
 
 
-def assert_all(rows):
-    """Raise AssertionError naming every row outside its tolerance."""
+def record(rows, chapter):
+    """Write the rows of one chapter to the status folder (if the build asked for it)."""
+    folder = os.environ.get(STATUS_DIR_ENV)
+    if not folder:
+        return None
+    path = pathlib.Path(folder) / f"{chapter}.json"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    data = [{"quantity": r.quantity, "source": r.source, "printed": r.printed,
+             "ours": float(r.ours), "tolerance": r.tolerance_text, "unit": r.unit,
+             "expect": r.expect, "why": r.why, "verdict": r.verdict, "ok": r.ok} for r in rows]
+    path.write_text(json.dumps(data, indent=1))
+    return path
+
+
+def assert_all(rows, chapter=None):
+    """Raise AssertionError naming every row outside its tolerance.
+
+    With ``chapter`` given, the rows are also recorded (see :data:`STATUS_DIR_ENV`) so
+    the book's status table shows exactly what this chapter asserted.
+    """
+    if chapter is not None:
+        record(rows, chapter)
     bad = [r for r in rows if not r.ok]
     if bad:
         lines = "; ".join(f"{r.quantity}: paper {r.printed}, book {r.ours} "
