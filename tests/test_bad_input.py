@@ -193,3 +193,14 @@ def test_every_public_function_has_a_bad_input_case_or_a_reason():
     covered |= {"hdd.frequency_response"} if any(c[0] is hdd.frequency_response for c in CASES) else set()
     missing = sorted(set(_public_functions()) - covered - set(EXEMPT))
     assert not missing, f"public functions without a bad-input case: {missing}"
+
+
+def test_every_public_function_has_a_docstring():
+    undocumented = []
+    for qual in _public_functions():
+        module_name, name = qual.split(".")
+        obj = getattr({m.__name__.split(".")[-1]: m for m in (hdd, lti, notch, estimator, theorem, experiment,
+                                                             fleet, fxlms, report, plotting)}[module_name], name)
+        if not (obj.__doc__ or "").strip():
+            undocumented.append(qual)
+    assert not undocumented, f"public functions without a docstring: {undocumented}"

@@ -205,3 +205,18 @@ def test_exact_mu_limit_brackets_the_floquet_boundary(models):
     P = 2.0 * np.exp(0.3j)
     G = fxlms.ratio_model(Gu, P, F, T)
     assert abs(fxlms.ratio(Gu, G, F) - P) < 1e-12
+
+
+def test_step_size_beyond_every_bound_warns(models):
+    import warnings as w
+    Gu, Gd, _, GB = models
+    d = fxlms.tone(F, T, 200)
+    v = fxlms.filtered_reference(GB, d)
+    V2 = np.max(v**2)
+    with pytest.warns(fxlms.StepSizeWarning, match="beyond \\(21\\)"):
+        fxlms.simulate(Gu, Gd, d, v, 2.5 / V2)
+    with pytest.warns(fxlms.StepSizeWarning):
+        fxlms.simulate(Gu, Gd, d, v, 2.5, normalised=True)
+    with w.catch_warnings():
+        w.simplefilter("error")
+        fxlms.simulate(Gu, Gd, d, v, 0.5 / V2)

@@ -17,6 +17,8 @@ printed sign with this control law, which diverges (the Part II set-up chapter s
 P = Gu/G^u (8) throughout; its angle is what the paper prints as the 'phase of G^u/Gu'.
 """
 
+import warnings
+
 import numpy as np
 import control
 from numba import njit
@@ -25,6 +27,10 @@ from scipy import signal
 from . import paper
 from ._checks import below_nyquist, finite, finite_array, positive
 from .lti import frequency_response, ss_arrays, zoh
+
+class StepSizeWarning(UserWarning):
+    """A step size beyond every convergence bound of the paper, even for a perfect model."""
+
 
 # --- plant models of section 4 ---------------------------------------------------------
 
@@ -334,6 +340,14 @@ def simulate(Gu, Gd, d, v, mu, *, w_init=(0.0, 0.0), w_true=(0.0, 0.0), start=0,
         raise ValueError(f"every must be an integer >= 1, got {every!r}")
     if not np.isclose(float(Gu.dt), float(Gd.dt)):
         raise ValueError(f"Gu and Gd must share one sampling period, got {Gu.dt} and {Gd.dt}")
+    # (21): with a perfect model (P = 1) the mean converges only for mu V^2 < 2, and the
+    # normalised update (28) only for mu < 2 (29 with X = 1, doubled); beyond, no bound holds.
+    V2 = np.max(v2 * v2, axis=1)
+    excess = mu_arr >= 2.0 if normalised else mu_arr * V2 >= 2.0
+    if np.any(excess):
+        warnings.warn(f"{int(excess.sum())} run(s) have a step size beyond (21) even for a perfect "
+                      "model (mu V^2 >= 2, or mu >= 2 normalised); expect divergence",
+                      StepSizeWarning, stacklevel=2)
     yd = disturbance_output(Gd, d2)
     if noise is not None:
         noise = finite_array("noise", noise, ndim=(1, 2))
@@ -569,9 +583,11 @@ def convergence_map(Gu, Gd, f_hz, Ts, phases_deg, mu_v2, *, magnitude=1.0, seeds
                 rows_v.append(v)
                 rows_mu.append(m if normalised else m / V**2)
                 rows_w0.append(w0)
-    res = simulate(Gu, Gd, np.array(rows_d), np.array(rows_v), np.array(rows_mu),
-                   w_init=np.array(rows_w0), w_true=W, start=start, normalised=normalised,
-                   keep=False)
+    with warnings.catch_warnings():       # a map crosses the bounds on purpose
+        warnings.simplefilter("ignore", StepSizeWarning)
+        res = simulate(Gu, Gd, np.array(rows_d), np.array(rows_v), np.array(rows_mu),
+                       w_init=np.array(rows_w0), w_true=W, start=start, normalised=normalised,
+                       keep=False)
     stats = res["stats"].reshape(phases.size, seeds, mus.size, 4).transpose(0, 2, 1, 3)
     return {"cls": classify(stats), "stats": stats, "phases_deg": phases, "mu_v2": mus,
             "V": V, "rho": rho, "W": W}
