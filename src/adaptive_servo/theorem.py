@@ -52,28 +52,26 @@ def measure(x, h, lam_star=None):
                        M=float(np.max(np.abs(qk))), lam_star=float(lam_star))
 
 
-def bound(mu, M, delta, h):
-    """Ultimate bound N(mu) = M mu e^{delta mu} / (1 - e^{-delta mu / h}), eq. (39)."""
+def _bound_arguments(mu, M, delta, h):
+    """Validated (mu array, M, delta, h) of (39)/(40)."""
     mu = np.asarray(mu, float)
     if np.any(~np.isfinite(mu)) or np.any(mu <= 0):
         raise ValueError(f"mu must be > 0, got {mu!r}")
     M = finite("M", M)
     if M < 0:
         raise ValueError(f"M must be >= 0, got {M!r}")
-    delta = positive("delta", delta)
-    h = positive("h", h)
+    return mu, M, positive("delta", delta), positive("h", h)
+
+
+def bound(mu, M, delta, h):
+    """Ultimate bound N(mu) = M mu e^{delta mu} / (1 - e^{-delta mu / h}), eq. (39)."""
+    mu, M, delta, h = _bound_arguments(mu, M, delta, h)
     return M * mu * np.exp(delta * mu) / (-np.expm1(-delta * mu / h))
 
 
 def bound_derivative(mu, M, delta, h):
     """dN/dmu of eq. (40): M (1 - e^{-d mu/h})^-2 e^{d mu} {(d mu + 1)(1 - e^{-d mu/h}) - (d mu/h) e^{-d mu/h}}."""
-    mu = np.asarray(mu, float)
-    if np.any(~np.isfinite(mu)) or np.any(mu <= 0):
-        raise ValueError(f"mu must be > 0, got {mu!r}")
-    M = finite("M", M)
-    if M < 0:
-        raise ValueError(f"M must be >= 0, got {M!r}")
-    delta, h = positive("delta", delta), positive("h", h)
+    mu, M, delta, h = _bound_arguments(mu, M, delta, h)
     E = np.exp(-delta * mu / h)
     return M * (1 - E) ** -2 * np.exp(delta * mu) * ((delta * mu + 1) * (1 - E) - (delta * mu / h) * E)
 
