@@ -208,8 +208,8 @@ def _lms_tiles(x, mu, lam0, write, out, final, rows, steps):
     independent recursions sit side by side in memory; LLVM then runs them in SIMD
     lanes, and the results are transposed back.  ``write`` False keeps only the final
     values.  Rows of an incomplete last tile use zero-padded lanes that are never
-    written out.  Returns (max x^2, z) like :func:`_lms_rows`, gathered while loading
-    the tiles.
+    written out.  Returns (max x^2, z) like :func:`_lms_rows`, gathered lane by lane
+    inside the SIMD loop (plus the first and last sample of each row).
     """
     # rows/steps arrive as run-time values on purpose: with a compile-time 8, LLVM
     # unrolls the lane loop completely and then fails to vectorise it (measured: half

@@ -11,8 +11,8 @@ from dataclasses import dataclass, field
 
 import control
 import numpy as np
-from scipy import signal
 from numba import njit
+from scipy import signal
 
 from . import estimator, hdd, paper
 from ._checks import below_nyquist, finite_array, positive
