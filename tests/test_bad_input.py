@@ -141,6 +141,8 @@ CASES = [
     (fxlms.fit_fir, ([10.0], [1.0], -1, T2), {}, ValueError, "order must be >= 0"),
     (fxlms.fit_iir, ([10.0], [1.0], -1, 1, T2), {}, ValueError, "nb and na must be integers >= 0"),
     (fxlms.response, ([1.0], [1.0], 300.0, T2), {}, ValueError, "f_hz must lie in"),
+    (fxlms.convergence_time_s, ([1.0, 0.5], T2, 1.5), {}, ValueError, "level must lie in \\(0, 1\\)"),
+    (fxlms.growth_steps, ([1.0, NAN],), {}, ValueError, "eps_norm must contain only finite"),
     # report
     (report.Comparison, ("x", "s", 1.0, 1.0, 0.1), {"expect": "perhaps"}, ValueError, "expect must be 'agree' or 'differ'"),
 ]
@@ -167,6 +169,7 @@ EXEMPT = {
     "plotting.bode_axes": "presentation only",
     "plotting.bode": "presentation only",
     "plotting.mark_frequency": "presentation only",
+    "plotting.class_map": "presentation only",
 }
 
 

@@ -198,6 +198,12 @@ def test_ideal_filter_cancels_a_random_disturbance(models):
     assert np.max(np.abs(y)) < 1e-10 * np.max(np.abs(fxlms.disturbance_output(Gd, d)))
 
 
+def test_convergence_time_and_growth_steps():
+    eps = np.array([1.0, 0.5, 0.6, 0.1, 0.01, 0.005])
+    assert fxlms.convergence_time_s(eps, 0.5, level=0.02) == pytest.approx(2.0)   # last sample above 0.02: k = 3
+    assert fxlms.growth_steps(eps) == 1
+
+
 def test_exact_mu_limit_brackets_the_floquet_boundary(models):
     Gu, _, _, GB = models
     mu_star = fxlms.exact_mu_limit(Gu, GB, F, T)

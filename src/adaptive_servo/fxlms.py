@@ -25,7 +25,7 @@ from numba import njit
 from scipy import signal
 
 from . import paper
-from ._checks import below_nyquist, finite, finite_array, positive
+from ._checks import below_nyquist, finite, finite_array, in_range, positive
 from .lti import frequency_response, ss_arrays, zoh
 
 class StepSizeWarning(UserWarning):
@@ -524,6 +524,23 @@ def exact_mu_limit(Gu, Gu_hat, f_hz, Ts, *, normalised=False, lo=1e-5, hi=1e3, i
         else:
             lo = mid
     return float(lo)
+
+
+def convergence_time_s(eps_norm, Ts, level=0.02):
+    """Time [s] after which abs(eps) stays at or below ``level`` times its first value."""
+    eps_norm = finite_array("eps_norm", eps_norm, ndim=1)
+    level = in_range("level", level, 0.0, 1.0, low_open=True, high_open=True)
+    above = np.nonzero(eps_norm > level * eps_norm[0])[0]
+    return (above[-1] + 1) * positive("Ts", Ts) if above.size else 0.0
+
+
+def growth_steps(eps_norm, tol=1e-3, floor=1e-6):
+    """Number of samples at which abs(eps) grew by more than ``tol`` (relative), counting
+    only while abs(eps) is above ``floor`` (below it, rounding noise)."""
+    eps_norm = finite_array("eps_norm", eps_norm, ndim=1)
+    tol = in_range("tol", tol, 0.0, np.inf)
+    rel = np.diff(eps_norm) / eps_norm[:-1]
+    return int(np.sum((rel > tol) & (eps_norm[:-1] > floor)))
 
 
 CONVERGES_MONOTONICALLY, CONVERGES_WITH_GROWTH, UNDECIDED, DIVERGES = 0, 1, 2, 3

@@ -60,6 +60,20 @@ def bode(f_hz, response, axes=None, *, label=None, phase_shift_deg=0.0, log_x=Tr
     return fig, axes
 
 
+CLASS_COLOURS = ("#2c7bb6", "#abd9e9", "#eeeeee", "#d7191c")
+"""Colours of the FXLMS run classes: monotone, with growth phases, undecided, diverged."""
+
+
+def class_map(ax, phases_deg, mu, classes):
+    """Draw the worst class over seeds of a convergence map (fxlms.convergence_map)."""
+    from matplotlib.colors import ListedColormap
+    worst = np.asarray(classes).max(axis=-1)
+    mesh = ax.pcolormesh(phases_deg, mu, worst.T, cmap=ListedColormap(CLASS_COLOURS),
+                         vmin=-0.5, vmax=3.5, shading="nearest")
+    ax.set(yscale="log", xlabel="∠P [deg]", ylim=(mu[0], mu[-1]))
+    return mesh
+
+
 def mark_frequency(axes, f_hz, label, **line_kw):
     """A vertical line at f_hz on every axis of a Bode pair, labelled in the gain legend."""
     kw = {"color": "0.4", "ls": "--", "lw": 0.9} | line_kw
