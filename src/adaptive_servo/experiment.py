@@ -14,7 +14,7 @@ import numpy as np
 from numba import njit
 from scipy import signal
 
-from . import estimator, hdd, paper
+from . import estimator, hdd, notch, paper
 from ._checks import below_nyquist, finite_array, positive
 
 PES_COUNTS_PER_UNIT = 2.0**15
@@ -112,9 +112,7 @@ def tone_amplitudes(scenario, amplitude=1.0):
     """Steady-state amplitude of each tone in the band-passed PES [counts], from the
     frequency responses (no simulation): abs(P S) abs(H_BPF) per tone."""
     to_pes = hdd.excitation_to_pes(scenario.modes, Ts=scenario.Ts)
-    b, a = scenario.bpf
-    zinv = np.exp(-2j * np.pi * scenario.tones_hz * scenario.Ts)
-    h_bpf = np.polyval(b[::-1], zinv) / np.polyval(a[::-1], zinv)
+    h_bpf = notch.response(*scenario.bpf, scenario.tones_hz, scenario.Ts)
     return (amplitude * PES_COUNTS_PER_UNIT
             * np.abs(hdd.frequency_response(to_pes, scenario.tones_hz)) * np.abs(h_bpf))
 

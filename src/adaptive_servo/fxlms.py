@@ -24,7 +24,7 @@ import control
 from numba import njit
 from scipy import signal
 
-from . import paper
+from . import notch, paper
 from ._checks import below_nyquist, finite, finite_array, in_range, positive
 from .lti import frequency_response, ss_arrays, zoh
 
@@ -653,6 +653,6 @@ def fit_iir(f_hz, H, nb, na, Ts, iterations=10):
 
 
 def response(b, a, f_hz, Ts):
-    """Frequency response of (b, a) in powers of z^-1 at f_hz."""
-    zinv = np.exp(-1j * _omega_T(f_hz, Ts))
-    return np.polyval(np.asarray(b, float)[::-1], zinv) / np.polyval(np.asarray(a, float)[::-1], zinv)
+    """Frequency response of (b, a) in powers of z^-1 at f_hz (below Nyquist)."""
+    _omega_T(f_hz, Ts)
+    return notch.response(b, a, f_hz, Ts)
