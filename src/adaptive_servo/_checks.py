@@ -28,6 +28,14 @@ def positive(name, value):
     return x
 
 
+def positive_array(name, values):
+    """Float array whose every entry is finite and > 0 (a scalar or a batch of step sizes)."""
+    arr = np.asarray(values, float)
+    if np.any(~np.isfinite(arr)) or np.any(arr <= 0):
+        raise ValueError(f"{name} must be > 0, got {values!r}")
+    return arr
+
+
 def in_range(name, value, low, high, *, low_open=False, high_open=False):
     """Finite and inside [low, high] (either end open on request)."""
     x = finite(name, value)

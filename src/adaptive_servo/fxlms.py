@@ -25,7 +25,7 @@ from numba import njit
 from scipy import signal
 
 from . import notch, paper
-from ._checks import below_nyquist, finite, finite_array, in_range, positive
+from ._checks import below_nyquist, finite, finite_array, in_range, positive, positive_array
 from .lti import frequency_response, ss_arrays, zoh
 
 class StepSizeWarning(UserWarning):
@@ -330,9 +330,7 @@ def simulate(Gu, Gd, d, v, mu, *, w_init=(0.0, 0.0), w_true=(0.0, 0.0), start=0,
     single = d.ndim == 1
     d2, v2 = np.atleast_2d(d), np.atleast_2d(v)
     batch, n = d2.shape
-    mu_arr = np.broadcast_to(np.asarray(mu, float), (batch,)).copy()
-    if np.any(~np.isfinite(mu_arr)) or np.any(mu_arr <= 0):
-        raise ValueError(f"mu must be > 0, got {mu!r}")
+    mu_arr = np.broadcast_to(positive_array("mu", mu), (batch,)).copy()
     if update_sign not in (-1, 1):
         raise ValueError(f"update_sign must be -1 or +1, got {update_sign!r}")
     every = int(every)

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._checks import finite, finite_array, in_range, positive
+from ._checks import finite, finite_array, in_range, positive, positive_array
 
 
 def q(x, lam_star):
@@ -54,9 +54,7 @@ def measure(x, h, lam_star=None):
 
 def _bound_arguments(mu, M, delta, h):
     """Validated (mu array, M, delta, h) of (39)/(40)."""
-    mu = np.asarray(mu, float)
-    if np.any(~np.isfinite(mu)) or np.any(mu <= 0):
-        raise ValueError(f"mu must be > 0, got {mu!r}")
+    mu = positive_array("mu", mu)
     M = finite("M", M)
     if M < 0:
         raise ValueError(f"M must be >= 0, got {M!r}")
