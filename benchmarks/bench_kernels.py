@@ -38,6 +38,8 @@ def build_c():
     lib.lms_single.argtypes = [dp, ctypes.c_long, ctypes.c_double, ctypes.c_double, dp]
     lib.lms_interleaved.argtypes = [dp, ctypes.c_long, ctypes.c_long, ctypes.c_double,
                                     ctypes.c_double, dp, dp]
+    lib.lms_rows.argtypes = [dp, ctypes.c_long, ctypes.c_long, ctypes.c_double,
+                             ctypes.c_double, dp]
     return lib
 
 
@@ -112,34 +114,63 @@ def main():
              ("LMS single run, plain Python floats", n / t_py),
              ("LMS single run, padasip FilterLMS", n / t_pa)]
 
-    # --- LMS, 1000 realisations ------------------------------------------------------
+    # --- LMS, 1000 realisations, in both memory layouts -----------------------------
+    # Row-major ("C order", x[b, k] with each realisation contiguous) and interleaved
+    # ("F order", sample k of all realisations contiguous).  Both languages run on
+    # both layouts, on the same numbers; each C loop writes into reused memory.
     B, nb = 1000, 20_000
-    xb = rng.standard_normal((B, nb))
-    xi = np.ascontiguousarray(xb.T)            # interleaved layout for the C loop
+    xi = np.ascontiguousarray(rng.standard_normal((B, nb)).T)   # interleaved, (nb, B)
+    xf = xi.T                                                   # the same memory as (B, nb), F order
+    xb = np.ascontiguousarray(xf)                               # row-major copy
+    ref = estimator.lms(xb, mu)
     out_i = np.empty((nb, B))
+    out_r = np.empty((B, nb))
     lam = np.empty(B)
+    t_c_b = best_of(lambda: lib.lms_interleaved(ptr(xi), nb, B, mu, 0.0, ptr(lam), ptr(out_i)), repeats=3)
+    assert np.max(np.abs(out_i.T - ref)) < 1e-12
+    t_c_r = best_of(lambda: lib.lms_rows(ptr(xb), nb, B, mu, 0.0, ptr(out_r)), repeats=3)
+    assert np.max(np.abs(out_r - ref)) < 1e-12
+    estimator.lms(xf[:, :10], mu)
+    t_nb_f = best_of(lambda: estimator.lms(xf, mu), repeats=3)
+    out_f = np.empty((B, nb), order="F")
+    t_nb_f_reuse = best_of(lambda: estimator.lms(xf, mu, out=out_f), repeats=3)
+    assert np.max(np.abs(out_f - ref)) < 1e-12
+    t_nb_ff = best_of(lambda: estimator.lms(xf, mu, final_only=True), repeats=3)
     t_nb_b = best_of(lambda: estimator.lms(xb, mu), repeats=3)
     out_b = np.empty_like(xb)
     t_nb_b_reuse = best_of(lambda: estimator.lms(xb, mu, out=out_b), repeats=3)
     t_nb_bf = best_of(lambda: estimator.lms(xb, mu, final_only=True), repeats=3)
-    t_c_b = best_of(lambda: lib.lms_interleaved(ptr(xi), nb, B, mu, 0.0, ptr(lam), ptr(out_i)), repeats=3)
-    assert np.max(np.abs(out_i.T - estimator.lms(xb, mu))) < 1e-12
-    rows += [("LMS 1000 x 20000, numba, trajectory", B * nb / t_nb_b),
-             ("LMS 1000 x 20000, numba, trajectory into out=", B * nb / t_nb_b_reuse),
-             ("LMS 1000 x 20000, numba, final only", B * nb / t_nb_bf),
-             ("LMS 1000 x 20000, C -O3 interleaved, trajectory", B * nb / t_c_b)]
+    rows += [("LMS 1000 x 20000 interleaved, numba, trajectory", B * nb / t_nb_f),
+             ("LMS 1000 x 20000 interleaved, numba, trajectory into out=", B * nb / t_nb_f_reuse),
+             ("LMS 1000 x 20000 interleaved, numba, final only", B * nb / t_nb_ff),
+             ("LMS 1000 x 20000 interleaved, C -O3, trajectory into out", B * nb / t_c_b),
+             ("LMS 1000 x 20000 row-major, numba, trajectory", B * nb / t_nb_b),
+             ("LMS 1000 x 20000 row-major, numba, trajectory into out=", B * nb / t_nb_b_reuse),
+             ("LMS 1000 x 20000 row-major, numba, final only", B * nb / t_nb_bf),
+             ("LMS 1000 x 20000 row-major, C -O3 row by row, into out", B * nb / t_c_r)]
 
-    print(f"\n{'kernel':52s} {'M samples/s':>12s}")
+    print(f"\n{'kernel':60s} {'M samples/s':>12s}")
     for name, rate in rows:
-        print(f"{name:52s} {rate / 1e6:12.2f}")
+        print(f"{name:60s} {rate / 1e6:12.2f}")
     rate = dict(rows)
     print("\nratios (goals in parentheses):")
     print(f"  numba / C, single run      {rate['LMS single run, numba, trajectory'] / rate['LMS single run, C -O3, trajectory']:.2f}  (>= 0.5)")
     print(f"  numba / padasip            {rate['LMS single run, numba, trajectory'] / rate['LMS single run, padasip FilterLMS']:.0f}  (>= 100)")
     print(f"  numba / plain Python       {rate['LMS single run, numba, trajectory'] / rate['LMS single run, plain Python floats']:.0f}")
-    print(f"  numba / C, batched         {rate['LMS 1000 x 20000, numba, trajectory'] / rate['LMS 1000 x 20000, C -O3 interleaved, trajectory']:.2f}  (>= 0.4)")
+    def r(name):
+        return rate["LMS 1000 x 20000 " + name]
+
+    c_i = r("interleaved, C -O3, trajectory into out")
+    c_r = r("row-major, C -O3 row by row, into out")
+    print(f"  numba / C, batched, interleaved, both into reused memory   "
+          f"{r('interleaved, numba, trajectory into out=') / c_i:.2f}  (>= 0.4)")
+    print(f"  numba / C, batched, interleaved, numba allocates its result "
+          f"{r('interleaved, numba, trajectory') / c_i:.2f}")
+    print(f"  numba / C, batched, row-major, both into reused memory     "
+          f"{r('row-major, numba, trajectory into out=') / c_r:.2f}")
+    print(f"  numba row-major / C interleaved (layouts differ)           "
+          f"{r('row-major, numba, trajectory into out=') / c_i:.2f}")
     print(f"  numba out= / C, single     {rate['LMS single run, numba, trajectory into out='] / rate['LMS single run, C -O3, trajectory']:.2f}  (both write into reused memory)")
-    print(f"  numba out= / C, batched    {rate['LMS 1000 x 20000, numba, trajectory into out='] / rate['LMS 1000 x 20000, C -O3 interleaved, trajectory']:.2f}  (both write into reused memory)")
 
     # --- FXLMS -----------------------------------------------------------------------
     T = 1.0 / paper.FX_SAMPLING_HZ

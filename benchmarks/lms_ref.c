@@ -31,3 +31,10 @@ void lms_interleaved(const double *x, long n, long B, double mu, double lam0, do
         }
     }
 }
+
+/* B realisations one after another (row-major x[b * n + k]), each run by lms_single. */
+void lms_rows(const double *x, long n, long B, double mu, double lam0, double *out)
+{
+    for (long b = 0; b < B; b++)
+        lms_single(x + b * n, n, mu, lam0, out + b * n);
+}

@@ -45,9 +45,9 @@ def test_lms_batch_equals_single_runs(tones_signal):
         assert np.max(np.abs(out - lms_reference(row, 5e-5))) < 1e-12
 
 
-@pytest.mark.parametrize("rows", [8, 13, 21])
+@pytest.mark.parametrize("rows", [8, 13, 16, 21, 37])
 def test_lms_tiled_batch_path_equals_plain_loop(rows):
-    """Batches of 8 or more rows run the tiled kernel; incomplete tiles included."""
+    """Batches of 8 or more rows run the tiled kernel (16-row tiles); incomplete tiles included."""
     rng = np.random.default_rng(rows)
     x = rng.standard_normal((rows, 1300))
     got = est.lms(x, 2e-3, lam0=-0.3)
@@ -57,6 +57,41 @@ def test_lms_tiled_batch_path_equals_plain_loop(rows):
         assert np.max(np.abs(got[b] - ref)) < 1e-12
         assert abs(final[b] - ref[-1]) < 1e-12
 
+
+
+@pytest.mark.parametrize("rows", [2, 9, 40])
+@pytest.mark.parametrize("every", [1, 3, 7, 1300, 2000])
+def test_lms_interleaved_layout_equals_plain_loop(rows, every):
+    """A Fortran-ordered batch (realisations interleaved) runs its own kernel, no copy."""
+    rng = np.random.default_rng(rows + every)
+    x = rng.standard_normal((1300, rows)).T          # F-contiguous (rows, 1300)
+    assert x.flags.f_contiguous and not x.flags.c_contiguous
+    got = est.lms(x, 2e-3, lam0=0.4, every=every)
+    final = est.lms(x, 2e-3, lam0=0.4, final_only=True)
+    assert got.shape == (rows, 1300 // every) and got.flags.f_contiguous
+    for b in range(rows):
+        ref = lms_reference(x[b], 2e-3, 0.4)
+        assert np.max(np.abs(got[b] - ref[every - 1::every][: got.shape[1]]), initial=0) < 1e-12
+        assert abs(final[b] - ref[-1]) < 1e-12
+
+
+def test_lms_interleaved_out_argument_keeps_the_layout():
+    x = np.random.default_rng(5).standard_normal((400, 12)).T
+    out = np.empty((12, 400), order="F")
+    got = est.lms(x, 1e-3, out=out)
+    assert np.shares_memory(got, out)
+    assert np.max(np.abs(out - est.lms(np.ascontiguousarray(x), 1e-3))) < 1e-12
+    with pytest.raises(ValueError, match="out must be an F-contiguous float64 array of shape"):
+        est.lms(x, 1e-3, out=np.empty((12, 400)))
+
+
+def test_divergent_run_warns_and_is_not_mistaken_for_bad_input():
+    """lambda overflowing to inf (mu far beyond 1/gamma) is not a NaN in x."""
+    x = 100 * np.random.default_rng(6).standard_normal((9, 2000))
+    for layout in (x, np.asfortranarray(x), x[0]):
+        with pytest.warns(est.StepSizeWarning):
+            final = est.lms(layout, 1.0, final_only=True)
+        assert not np.all(np.isfinite(final))
 
 def test_lms_decimated_and_final_only_views(tones_signal):
     full = est.lms(tones_signal, 1e-4)
@@ -154,22 +189,32 @@ def test_lms_out_argument_is_filled_and_checked(tones_signal):
         est.lms(tones_signal, 1e-4, out=np.empty(5))
 
 
-@pytest.mark.parametrize("rows", [1, 9])
-@pytest.mark.parametrize("where", [0, 5, -1])
-def test_non_finite_sample_anywhere_is_rejected(rows, where):
-    """Both kernels fold the NaN/inf check into their pass; first, middle, last sample."""
+@pytest.mark.parametrize("layout", ["single", "rows", "tiles", "interleaved"])
+@pytest.mark.parametrize("where", [0, 1, 5, -2, -1])
+def test_non_finite_sample_anywhere_is_rejected(layout, where):
+    """Every kernel lets a NaN or inf reach lambda; first, second, middle and last samples."""
+    rows = {"single": 1, "rows": 3, "tiles": 9, "interleaved": 9}[layout]
     x = np.ones((rows, 50))
-    x[-1, where] = np.nan if where else np.inf
+    x[-1, where] = np.nan if where % 2 else np.inf
+    if layout == "interleaved":
+        x = np.asfortranarray(x)
     with pytest.raises(ValueError, match="x must contain only finite values"):
         est.lms(x if rows > 1 else x[0], 1e-5)
 
 
-@pytest.mark.parametrize("rows", [1, 9])
-def test_warning_uses_the_largest_sample_including_the_ends(rows):
+@pytest.mark.parametrize("layout", ["single", "tiles", "interleaved"])
+@pytest.mark.parametrize("where", [0, 1, -1])
+def test_warning_uses_the_largest_sample_including_the_ends(layout, where):
+    rows = 1 if layout == "single" else 9
     x = np.ones((rows, 50))
-    x[-1, -1] = 100.0            # gamma = 1e4 sits in the last sample
+    x[-1, where] = 100.0            # gamma = 1e4 sits in the first, second or last sample
+    if layout == "interleaved":
+        x = np.asfortranarray(x)
     with pytest.warns(est.StepSizeWarning):
         est.lms(x if rows > 1 else x[0], 2e-4)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        est.lms(x if rows > 1 else x[0], 0.9e-4)
 
 
 def test_bandpass_gain_against_the_response_at_fc():

@@ -21,10 +21,10 @@ def test_designed_notch_is_stable_and_has_its_depth_at_the_centre(f_hz, depth_db
 
 @settings(max_examples=60, deadline=None)
 @given(rows=st.integers(1, 20), n=st.integers(3, 300), seed=st.integers(0, 10_000),
-       mu=st.floats(1e-4, 0.5), lam0=st.floats(-1.0, 1.0))
-def test_batched_lms_equals_single_runs(rows, n, seed, mu, lam0):
+       mu=st.floats(1e-4, 0.5), lam0=st.floats(-1.0, 1.0), fortran=st.booleans())
+def test_batched_lms_equals_single_runs(rows, n, seed, mu, lam0, fortran):
     x = np.random.default_rng(seed).uniform(-1, 1, (rows, n))
-    batch = est.lms(x, mu, lam0=lam0)
+    batch = est.lms(np.asfortranarray(x) if fortran else x, mu, lam0=lam0)
     for b in range(rows):
         assert np.max(np.abs(batch[b] - est.lms(x[b], mu, lam0=lam0))) < 1e-12
 

@@ -58,7 +58,8 @@ def finite_array(name, values, *, ndim=None, check_finite=True):
     """Float array with no NaN/inf; optionally of a given number of dimensions.
 
     ``check_finite=False`` leaves the NaN/inf scan to the caller (the compiled kernels
-    fold it into their own pass over the data).
+    let a non-finite sample reach their result and the caller checks that).  The
+    memory layout of ``values`` is kept.
     """
     arr = np.asarray(values)
     if arr.dtype.kind not in "biuf":

@@ -145,18 +145,15 @@ def _lms_rows(x, mu, lam0, every, out, final):
 
     out[b, j] receives lambda after sample (j + 1) * every - 1; ``out`` may have zero
     columns when only the final value is wanted.  final[b] gets the last lambda.
-    Returns (max x^2, z) with z = 0 exactly when every sample is finite (z collects
-    x * 0, which is NaN for NaN or inf), so no separate pass over x is needed.
+    Returns max x^2 (gamma of (35)).
     """
     batch, n = x.shape
     n_out = out.shape[1]
     h = 0.5 * mu
     gamma = 0.0
-    z = 0.0
     for b in range(batch):
         for k in range(n):
             v = x[b, k]
-            z += v * 0.0
             if v * v > gamma:
                 gamma = v * v
     for b in range(batch):
@@ -194,24 +191,30 @@ def _lms_rows(x, mu, lam0, every, out, final):
                         out[b, j] = lam
                         j += 1
         final[b] = lam
-    return gamma, z
+    return gamma
 
 
-_ROWS, _STEPS = 8, 512     # tile: 8 realisations side by side x 512 samples (fits L1/L2)
+# Tile: 16 realisations side by side x 32 samples.  16 lanes give several independent
+# SIMD chains to hide the multiply-add latency of (31); short tiles keep the 16 input
+# and 16 output streams of a tile within L1.  Measured on the 2-core Xeon (1000 x 20000,
+# M samples/s, trajectory/final only): 8 x 512 310/485, 16 x 128 440/720,
+# 16 x 32 460-506/820-850, 32 x 32 185/870.
+_ROWS, _STEPS = 16, 32
+_MIN_TILED_BATCH = 8        # from 8 rows on, half-filled tiles still beat row by row
 
 
 @njit(cache=True, fastmath=_FAST)
 def _lms_tiles(x, mu, lam0, write, out, final, rows, steps):
     """(31) for many realisations at once.
 
-    Tiles of 8 rows x 512 samples are transposed into a small buffer so that the 8
-    independent recursions sit side by side in memory; LLVM then runs them in SIMD
+    Tiles of ``rows`` realisations x ``steps`` samples are transposed into a small
+    buffer so that the independent recursions sit side by side in memory; LLVM then runs them in SIMD
     lanes, and the results are transposed back.  ``write`` False keeps only the final
     values.  Rows of an incomplete last tile use zero-padded lanes that are never
-    written out.  Returns (max x^2, z) like :func:`_lms_rows`, gathered lane by lane
-    inside the SIMD loop (plus the first and last sample of each row).
+    written out.  Returns max x^2 like :func:`_lms_rows`, gathered lane by lane inside
+    the SIMD loop (plus the first and last sample of each row).
     """
-    # rows/steps arrive as run-time values on purpose: with a compile-time 8, LLVM
+    # rows/steps arrive as run-time values on purpose: with a compile-time width, LLVM
     # unrolls the lane loop completely and then fails to vectorise it (measured: half
     # the throughput).
     batch, n = x.shape
@@ -219,10 +222,8 @@ def _lms_tiles(x, mu, lam0, write, out, final, rows, steps):
     tx = np.zeros((steps + 2, rows))
     to = np.empty((steps, rows))
     lam = np.empty(rows)
-    g = np.zeros(rows)      # lane-wise max x^2 and NaN/inf detector, updated in the
-    zz = np.zeros(rows)     # SIMD loop so that no extra serial chain is added
-    gamma = 0.0
-    z = 0.0
+    g = np.zeros(rows)      # lane-wise max x^2, updated in the SIMD loop so that no
+    gamma = 0.0             # extra serial chain is added
     for b0 in range(0, batch, rows):
         nb = min(rows, batch - b0)
         lam[:] = lam0
@@ -247,7 +248,6 @@ def _lms_tiles(x, mu, lam0, write, out, final, rows, steps):
                     lam[i] = lam[i] * (1.0 - mu * s2) + h * x1[i] * (x0[i] + x2[i])
                     o[i] = lam[i]
                     g[i] = max(g[i], s2)
-                    zz[i] += x1[i] * 0.0
             if write:
                 for i in range(nb):
                     orow = out[b0 + i]
@@ -257,14 +257,52 @@ def _lms_tiles(x, mu, lam0, write, out, final, rows, steps):
             final[b0 + i] = lam[i]
             # the lane loop saw samples 1 .. n-2 of each row; add the two ends
             for v in (x[b0 + i, 0], x[b0 + i, n - 1]):
-                z += v * 0.0
                 gamma = max(gamma, v * v)
         for i in range(rows):
             gamma = max(gamma, g[i])
-            z += zz[i]
             g[i] = 0.0
-            zz[i] = 0.0
-    return gamma, z
+    return gamma
+
+
+@njit(cache=True, fastmath=_FAST)
+def _lms_interleaved(xt, mu, lam0, every, out, final):
+    """(31) for realisations stored side by side: xt[k, b] is sample k of realisation b.
+
+    This is the layout of ``x.T`` for a Fortran-ordered x of shape (batch, n) - for
+    example noise drawn as shape (n, batch) and transposed.  The inner loop over b then
+    runs over contiguous memory and LLVM vectorises it without any copying.
+    out[j, b] receives lambda after sample (j + 1) * every - 1 (zero rows: final only).
+    Returns max x^2.
+    """
+    n, batch = xt.shape
+    n_out = out.shape[0]
+    h = 0.5 * mu
+    lam = np.full(batch, lam0)
+    g = np.zeros(batch)     # lane-wise max x^2 of the newest sample x0
+    for k in range(2):
+        for b in range(batch):
+            g[b] = max(g[b], xt[k, b] * xt[k, b])
+        if (k + 1) % every == 0 and k // every < n_out:
+            out[k // every, :] = lam0
+    for k in range(2, n):
+        x0 = xt[k]
+        x1 = xt[k - 1]
+        x2 = xt[k - 2]
+        if every == 1 and n_out == n:       # whole trajectory: store inside the SIMD loop
+            o = out[k]
+            for b in range(batch):
+                lam[b] = lam[b] * (1.0 - mu * x1[b] * x1[b]) + h * x1[b] * (x0[b] + x2[b])
+                o[b] = lam[b]
+                g[b] = max(g[b], x0[b] * x0[b])
+        else:
+            for b in range(batch):
+                lam[b] = lam[b] * (1.0 - mu * x1[b] * x1[b]) + h * x1[b] * (x0[b] + x2[b])
+                g[b] = max(g[b], x0[b] * x0[b])
+            j = (k + 1) // every - 1
+            if (k + 1) % every == 0 and j < n_out:
+                out[j, :] = lam
+    final[:] = lam
+    return g.max()
 
 
 def theorem1_step_limit(x):
@@ -284,7 +322,11 @@ def lms(x, mu, lam0=0.0, *, every=1, final_only=False, out=None):
     Parameters
     ----------
     x : array, shape (n,) or (batch, n)
-        Band-passed PES; a 2-D input holds one realisation per row.
+        Band-passed PES; a 2-D input holds one realisation per row.  Both memory
+        layouts are accepted: C order (each realisation contiguous) runs in tiles of
+        16 rows; Fortran order (realisations interleaved sample by sample, e.g.
+        ``noise_of_shape_n_batch.T``) runs without any copy and is the faster layout
+        for large batches.
     mu : float > 0
         Step size.  A ``StepSizeWarning`` is issued when mu >= 1/gamma of the signal
         (Theorem 1, eq. (38)).
@@ -295,14 +337,16 @@ def lms(x, mu, lam0=0.0, *, every=1, final_only=False, out=None):
     final_only : bool
         Return only the final lambda (shape () or (batch,)), allocating nothing else.
     out : array, optional
-        Preallocated float64 C-contiguous array for the trajectory (shape of the
-        result), reused across calls in long studies to avoid allocating it each time.
+        Preallocated float64 array for the trajectory (shape of the result), reused
+        across calls in long studies to avoid allocating it each time; C-contiguous,
+        or F-contiguous when x is a Fortran-ordered batch.
 
     Returns
     -------
     numpy array
         lambda after each sample k (shape like ``x``; entries k < 2 equal ``lam0``),
-        every ``every``-th of them, or only the final value.
+        every ``every``-th of them, or only the final value.  A Fortran-ordered batch
+        gives a Fortran-ordered result.
     """
     x = finite_array("x", x, ndim=(1, 2), check_finite=False)
     mu = positive("mu", mu)
@@ -312,23 +356,32 @@ def lms(x, mu, lam0=0.0, *, every=1, final_only=False, out=None):
         raise ValueError(f"every must be an integer >= 1, got {every!r}")
     if x.shape[-1] < 3:
         raise ValueError(f"x must hold at least 3 samples along its last axis, got {x.shape}")
-    x2 = np.ascontiguousarray(np.atleast_2d(x))
-    n_out = 0 if final_only else x2.shape[1] // every
-    shape = (x2.shape[0], n_out)
+    interleaved = x.ndim == 2 and x.flags.f_contiguous and not x.flags.c_contiguous
+    x2 = x if interleaved else np.ascontiguousarray(np.atleast_2d(x))
+    batch, n = x2.shape
+    n_out = 0 if final_only else n // every
+    order = "F" if interleaved else "C"
     if out is None or final_only:
-        out = np.empty(shape)
+        out = np.empty((batch, n_out), order=order)
     else:
-        want = shape if x.ndim == 2 else (n_out,)
-        if out.shape != want or out.dtype != np.float64 or not out.flags.c_contiguous:
-            raise ValueError(f"out must be a C-contiguous float64 array of shape {want}, "
+        want = (batch, n_out) if x.ndim == 2 else (n_out,)
+        layout_ok = out.flags.f_contiguous if interleaved else out.flags.c_contiguous
+        if out.shape != want or out.dtype != np.float64 or not layout_ok:
+            kind = "an F" if interleaved else "a C"
+            raise ValueError(f"out must be {kind}-contiguous float64 array of shape {want}, "
                              f"got {out.dtype} {out.shape}")
-        out = out.reshape(shape)
-    final = np.empty(x2.shape[0])
-    if x2.shape[0] >= _ROWS and (every == 1 or final_only):
-        gamma, z = _lms_tiles(x2, mu, lam0, not final_only, out, final, _ROWS, _STEPS)
+        out = out.reshape((batch, n_out), order=order)
+    final = np.empty(batch)
+    if interleaved:
+        gamma = _lms_interleaved(x2.T, mu, lam0, every, out.T, final)
+    elif batch >= _MIN_TILED_BATCH and (every == 1 or final_only):
+        gamma = _lms_tiles(x2, mu, lam0, not final_only, out, final, _ROWS, _STEPS)
     else:
-        gamma, z = _lms_rows(x2, mu, lam0, every, out, final)
-    if z != 0.0:    # NaN or inf somewhere in x (the kernels fold the check into their pass)
+        gamma = _lms_rows(x2, mu, lam0, every, out, final)
+    # A NaN or inf anywhere in x reaches lambda (every sample enters (31) and
+    # non-finite values never become finite again), so the kernels need no check of
+    # their own; a non-finite final lambda is either that or overflow of a divergent run.
+    if not np.all(np.isfinite(final)) and not np.all(np.isfinite(x2)):
         raise ValueError("x must contain only finite values (no NaN or inf)")
     limit = 1.0 / gamma if gamma > 0 else np.inf
     if mu >= limit:
