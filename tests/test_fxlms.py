@@ -226,3 +226,31 @@ def test_step_size_beyond_every_bound_warns(models):
     with w.catch_warnings():
         w.simplefilter("error")
         fxlms.simulate(Gu, Gd, d, v, 0.5 / V2)
+
+
+def transition_reference(Gu, d, v, mu, normalised=False, update_sign=-1):
+    """Plain matrix-product oracle of the compiled transition_matrix."""
+    Au, Bu, Cu, Du = fxlms.ss_arrays(Gu)
+    nu = Au.shape[0]
+    Phi = np.eye(2 + nu)
+    for k in range(1, d.size):
+        xi = np.array([d[k], d[k - 1]])
+        x = np.array([v[k], v[k - 1]])
+        g = mu / (x @ x) if normalised else mu
+        M = np.block([[np.eye(2) + update_sign * g * Du * np.outer(x, xi), update_sign * g * np.outer(x, Cu)],
+                      [np.outer(Bu, xi), Au]])
+        Phi = M @ Phi
+    return Phi
+
+
+@pytest.mark.parametrize("normalised", [False, True])
+@pytest.mark.parametrize("update_sign", [-1, 1])
+def test_compiled_transition_matrix_equals_plain_products(models, normalised, update_sign):
+    rng = np.random.default_rng(11)
+    # plants of 2, 1 and 3 states (Gd stands in for a third-order plant)
+    for Gu in (models[0], fxlms.ratio_model(models[0], 0.7 - 0.4j, F, T), models[1]):
+        d, v = rng.standard_normal(60), rng.standard_normal(60)
+        got = fxlms.transition_matrix(Gu, d, v, 0.2, normalised=normalised, update_sign=update_sign)
+        ref = transition_reference(Gu, d, v, 0.2, normalised, update_sign)
+        assert got.shape == ref.shape
+        assert np.max(np.abs(got - ref)) < 1e-12 * np.max(np.abs(ref))

@@ -431,6 +431,41 @@ def chirp(f0_hz, f1_hz, duration_s, Ts):
     return np.cos(phase), f
 
 
+@njit(cache=True)
+def _transition_kernel(Au, Bu, Cu, Du, d, v, mu, normalised, sign):
+    """Product M(n-1) ... M(1) of :func:`transition_matrix`, by explicit small loops
+    (the matrices are 4 x 4 or 5 x 5, where a BLAS call costs more than the work)."""
+    nu = Au.shape[0]
+    m = 2 + nu
+    Phi = np.eye(m)
+    M = np.zeros((m, m))
+    nxt = np.empty((m, m))
+    for i in range(nu):
+        for j in range(nu):
+            M[2 + i, 2 + j] = Au[i, j]
+    for k in range(1, d.size):
+        x0, x1 = v[k], v[k - 1]
+        g = mu / (x0 * x0 + x1 * x1) if normalised else mu
+        sg = sign * g
+        M[0, 0] = 1.0 + sg * Du * x0 * d[k]
+        M[0, 1] = sg * Du * x0 * d[k - 1]
+        M[1, 0] = sg * Du * x1 * d[k]
+        M[1, 1] = 1.0 + sg * Du * x1 * d[k - 1]
+        for j in range(nu):
+            M[0, 2 + j] = sg * x0 * Cu[j]
+            M[1, 2 + j] = sg * x1 * Cu[j]
+            M[2 + j, 0] = Bu[j] * d[k]
+            M[2 + j, 1] = Bu[j] * d[k - 1]
+        for i in range(m):
+            for j in range(m):
+                acc = 0.0
+                for r in range(m):
+                    acc += M[i, r] * Phi[r, j]
+                nxt[i, j] = acc
+        Phi, nxt = nxt, Phi
+    return Phi
+
+
 def transition_matrix(Gu, d, v, mu, *, normalised=False, update_sign=-1):
     """Exact one-pass transition of the homogeneous FXLMS loop along given d and v.
 
@@ -439,6 +474,7 @@ def transition_matrix(Gu, d, v, mu, *, normalised=False, update_sign=-1):
     x = [v_k, v_{k-1}], g = mu (or mu / x^T x).  Over one period of a periodic
     reference the product's spectral radius decides stability exactly (Floquet), no
     averaging involved.  ``d`` and ``v`` must include one sample before the window.
+    Compiled (numba); the plain matrix-product loop is the oracle in the tests.
     """
     d = finite_array("d", d, ndim=1)
     v = finite_array("v", v, ndim=1)
@@ -446,19 +482,26 @@ def transition_matrix(Gu, d, v, mu, *, normalised=False, update_sign=-1):
         raise ValueError(f"v must have the shape of d {d.shape}, got {v.shape}")
     mu = positive("mu", mu)
     Au, Bu, Cu, Du = ss_arrays(Gu)
-    nu = Au.shape[0]
-    Phi = np.eye(2 + nu)
-    for k in range(1, d.size):
-        xi = np.array([d[k], d[k - 1]])
-        x = np.array([v[k], v[k - 1]])
-        g = mu / (x @ x) if normalised else mu
-        M = np.zeros((2 + nu, 2 + nu))
-        M[:2, :2] = np.eye(2) + update_sign * g * Du * np.outer(x, xi)
-        M[:2, 2:] = update_sign * g * np.outer(x, Cu)
-        M[2:, :2] = np.outer(Bu, xi)
-        M[2:, 2:] = Au
-        Phi = M @ Phi
-    return Phi
+    return _transition_kernel(Au, Bu, Cu, Du, d, v, mu, bool(normalised), float(update_sign))
+
+
+def _floquet_tone(Gu, Gu_hat, f_hz, Ts, phase):
+    """What the Floquet radius of a tone needs and does not depend on mu: the plant
+    arrays, one period of d and v (with one sample before it), and the period."""
+    from fractions import Fraction
+    _omega_T(f_hz, Ts)
+    period = Fraction(float(f_hz) * float(Ts)).limit_denominator(600).denominator
+    k = np.arange(-1, period)
+    d = np.cos(2 * np.pi * f_hz * Ts * k + phase)
+    G = frequency_response(Gu_hat, f_hz)
+    v = np.abs(G) * np.cos(2 * np.pi * f_hz * Ts * k + phase + np.angle(G))
+    return ss_arrays(Gu), d, v, period
+
+
+def _floquet_rho(tone_setup, mu, normalised, update_sign):
+    (Au, Bu, Cu, Du), d, v, period = tone_setup
+    Phi = _transition_kernel(Au, Bu, Cu, Du, d, v, mu, bool(normalised), float(update_sign))
+    return float(np.max(np.abs(np.linalg.eigvals(Phi))) ** (1.0 / period))
 
 
 def floquet_radius(Gu, Gu_hat, f_hz, Ts, mu, *, normalised=False, update_sign=-1, phase=0.3):
@@ -468,16 +511,8 @@ def floquet_radius(Gu, Gu_hat, f_hz, Ts, mu, *, normalised=False, update_sign=-1
     its filtered version are taken in steady state.  < 1 means the adaptation
     converges (exactly, for the noise-free tone), > 1 that it diverges.
     """
-    from fractions import Fraction
-    positive("mu", mu)
-    _omega_T(f_hz, Ts)
-    period = Fraction(float(f_hz) * float(Ts)).limit_denominator(600).denominator
-    k = np.arange(-1, period)
-    d = np.cos(2 * np.pi * f_hz * Ts * k + phase)
-    G = frequency_response(Gu_hat, f_hz)
-    v = np.abs(G) * np.cos(2 * np.pi * f_hz * Ts * k + phase + np.angle(G))
-    Phi = transition_matrix(Gu, d, v, mu, normalised=normalised, update_sign=update_sign)
-    return float(np.max(np.abs(np.linalg.eigvals(Phi))) ** (1.0 / period))
+    mu = positive("mu", mu)
+    return _floquet_rho(_floquet_tone(Gu, Gu_hat, f_hz, Ts, phase), mu, normalised, update_sign)
 
 
 def model_for_ratio(Gu, P, f_hz, Ts):
@@ -508,9 +543,10 @@ def exact_mu_limit(Gu, Gu_hat, f_hz, Ts, *, normalised=False, lo=1e-5, hi=1e3, i
     lo, hi = positive("lo", lo), positive("hi", hi)
     if hi <= lo:
         raise ValueError(f"hi must exceed lo, got lo={lo:g}, hi={hi:g}")
+    setup = _floquet_tone(Gu, Gu_hat, f_hz, Ts, 0.3)    # the default phase of floquet_radius
 
     def unstable(mu):
-        return floquet_radius(Gu, Gu_hat, f_hz, Ts, mu, normalised=normalised) >= 1.0
+        return _floquet_rho(setup, mu, normalised, -1) >= 1.0
     if unstable(lo):
         return 0.0
     if not unstable(hi):
@@ -584,10 +620,9 @@ def convergence_map(Gu, Gd, f_hz, Ts, phases_deg, mu_v2, *, magnitude=1.0, seeds
     for i, ang in enumerate(phases):
         P = magnitude * np.exp(1j * np.radians(ang))
         g = model_for_ratio(Gu, P, f_hz, Ts)
-        model = ratio_model(Gu, P, f_hz, Ts)
+        setup = _floquet_tone(Gu, ratio_model(Gu, P, f_hz, Ts), f_hz, Ts, 0.3)
         for j, m in enumerate(mus):
-            mu = m if normalised else m / V**2
-            rho[i, j] = floquet_radius(Gu, model, f_hz, Ts, mu, normalised=normalised)
+            rho[i, j] = _floquet_rho(setup, m if normalised else m / V**2, normalised, -1)
         for _ in range(seeds):
             d = tone(f_hz, Ts, n, phase=rng.uniform(0, 2 * np.pi))
             v = signal.lfilter(g, [1.0], d)
