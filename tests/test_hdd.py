@@ -220,3 +220,23 @@ def test_printed_estimator_model_changes_loop_and_bad_name_raises():
     assert hdd.crossover_hz(L_printed) > hdd.crossover_hz(L_derived) + 50
     with pytest.raises(ValueError, match="estimator_model must be 'derived' or 'printed'"):
         hdd.controller(estimator_model="paper")
+
+
+def test_compiled_simulation_equals_python_control_forced_response():
+    """lti.simulate (numba) against control.forced_response on the book's largest loop."""
+    from adaptive_servo import experiment, lti
+    rng = np.random.default_rng(12)
+    for sys in (hdd.excitation_to_pes(experiment.MODE1.modes, Ts=TS),
+                control.feedback(1, hdd.open_loop(experiment.MODE2.modes, Ts=TS), sign=-1),
+                control.ss(control.tf([0.5, 0.2], [1.0, -0.3], TS))):
+        u = rng.standard_normal(3000)
+        ref = control.forced_response(sys, T=np.arange(u.size) * TS, U=u).outputs
+        assert np.max(np.abs(lti.simulate(sys, u) - ref)) < 1e-12 * np.max(np.abs(ref))
+
+
+def test_compiled_simulation_rejects_continuous_and_mimo_systems():
+    from adaptive_servo import lti
+    with pytest.raises(ValueError, match="sys must be discrete"):
+        lti.simulate(control.ss(control.tf([1.0], [1.0, 1.0])), np.ones(5))
+    with pytest.raises(ValueError, match="sys must be SISO"):
+        lti.simulate(control.ss(np.eye(2) * 0.5, np.eye(2), np.eye(2), np.zeros((2, 2)), TS), np.ones(5))

@@ -14,7 +14,7 @@ import numpy as np
 from numba import njit
 from scipy import signal
 
-from . import estimator, hdd, notch, paper
+from . import estimator, hdd, lti, notch, paper
 from ._checks import below_nyquist, finite_array, positive
 
 PES_COUNTS_PER_UNIT = 2.0**15
@@ -97,13 +97,12 @@ def simulate(scenario, n=20000, seed=0, settle=2000, amplitude=1.0):
     Ts = scenario.Ts
     rng = np.random.default_rng(seed)
     ext = estimator.excitation(scenario.tones_hz, Ts, n, amplitude)
-    t = np.arange(n) * Ts
     to_pes = hdd.excitation_to_pes(scenario.modes, Ts=Ts)
-    pes = control.forced_response(to_pes, T=t, U=ext).outputs * PES_COUNTS_PER_UNIT
+    pes = lti.simulate(to_pes, ext) * PES_COUNTS_PER_UNIT
     if scenario.noise.nrro_rms or scenario.noise.measurement_rms:
         S = control.feedback(1, hdd.open_loop(scenario.modes, Ts=Ts), sign=-1)
         d = noise_to_pes(scenario.noise, n, Ts, rng)
-        pes = pes - control.forced_response(S, T=t, U=d).outputs
+        pes = pes - lti.simulate(S, d)
     b, a = scenario.bpf
     return Run(ext, pes, signal.lfilter(b, a, pes), int(settle))
 

@@ -2,6 +2,7 @@
 
 import numpy as np
 import control
+from numba import njit
 
 from ._checks import finite_array, positive
 
@@ -32,7 +33,46 @@ def zoh(sys, Ts):
 def ss_arrays(sys):
     """(A, B, C, D) of a SISO state-space system as contiguous float arrays, B and C 1-D."""
     sys = control.ss(sys)
+    if sys.ninputs != 1 or sys.noutputs != 1:
+        raise ValueError(f"sys must be SISO, got {sys.ninputs} inputs and {sys.noutputs} outputs")
     A = np.ascontiguousarray(np.asarray(sys.A, float))
     B = np.ascontiguousarray(np.asarray(sys.B, float)[:, 0])
     C = np.ascontiguousarray(np.asarray(sys.C, float)[0, :])
     return A, B, C, float(np.asarray(sys.D, float)[0, 0])
+
+
+@njit(cache=True)
+def _state_space_run(A, B, C, D, u):
+    n_x = A.shape[0]
+    x = np.zeros(n_x)
+    nxt = np.empty(n_x)
+    y = np.empty(u.size)
+    for k in range(u.size):
+        uk = u[k]
+        acc = D * uk
+        for i in range(n_x):
+            acc += C[i] * x[i]
+        y[k] = acc
+        for i in range(n_x):
+            s = B[i] * uk
+            for j in range(n_x):
+                s += A[i, j] * x[j]
+            nxt[i] = s
+        x, nxt = nxt, x
+    return y
+
+
+def simulate(sys, u):
+    """Output of a discrete SISO system driven by u from rest: x(k+1) = A x(k) + B u(k),
+    y(k) = C x(k) + D u(k).
+
+    The same as ``control.forced_response(sys, T, u).outputs`` on the sampling grid
+    (tested to 1e-12), in one compiled loop: python-control steps its state in a Python
+    loop, which made the 40,000-sample closed-loop runs of the book cost 0.1 s each.
+    """
+    Ts = sys.dt
+    if not Ts or Ts is True:
+        raise ValueError(f"sys must be discrete with a numeric dt, got dt={Ts!r}")
+    u = finite_array("u", u, ndim=1)
+    A, B, C, D = ss_arrays(sys)
+    return _state_space_run(A, B, C, D, np.ascontiguousarray(u))
