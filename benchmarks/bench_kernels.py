@@ -15,7 +15,9 @@ import time
 
 import numpy as np
 
-from adaptive_servo import estimator, fxlms, paper
+import control
+
+from adaptive_servo import estimator, experiment, fxlms, hdd, lti, paper
 
 HERE = pathlib.Path(__file__).resolve().parent
 
@@ -185,6 +187,18 @@ def main():
     t_map = best_of(lambda: fxlms.convergence_map(Gu, Gd, 48.0, T, phases, mus, seeds=8), repeats=2)
     print(f"\nFXLMS 200-s chirp (120,000 samples with plant states): {t_chirp * 1e3:.1f} ms  (goal < 100 ms)")
     print(f"FXLMS 40 x 40 x 8-seed map of 2,000 samples, with the exact Floquet radii: {t_map:.2f} s  (goal < 5 s)")
+
+    # --- closed-loop simulation of paper 1 (11 states, 40,000 samples) ---------------
+    G = hdd.excitation_to_pes(experiment.MODE1.modes, Ts=paper.TS)
+    u = rng.standard_normal(40_000)
+    t_grid = np.arange(u.size) * paper.TS
+    lti.simulate(G, u[:10])
+    t_lti = best_of(lambda: lti.simulate(G, u))
+    t_ctrl = best_of(lambda: control.forced_response(G, T=t_grid, U=u), repeats=3)
+    y_ref = control.forced_response(G, T=t_grid, U=u).outputs
+    assert np.max(np.abs(lti.simulate(G, u) - y_ref)) < 1e-12 * np.max(np.abs(y_ref))
+    print(f"\nclosed loop of paper 1, 40,000 samples: lti.simulate {t_lti * 1e3:.1f} ms, "
+          f"control.forced_response {t_ctrl * 1e3:.1f} ms ({t_ctrl / t_lti:.0f}x)")
 
 
 if __name__ == "__main__":
