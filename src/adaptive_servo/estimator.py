@@ -210,9 +210,10 @@ def _lms_tiles(x, mu, lam0, write, out, final, rows, steps):
     Tiles of ``rows`` realisations x ``steps`` samples are transposed into a small
     buffer so that the independent recursions sit side by side in memory; LLVM then
     runs them in SIMD lanes, and the results are transposed back.  ``write`` False
-    keeps only the final values.  Rows of an incomplete last tile use zero-padded lanes that are never
-    written out.  Returns max x^2 like :func:`_lms_rows`, gathered lane by lane inside
-    the SIMD loop (plus the first and last sample of each row).
+    keeps only the final values.  Rows of an incomplete last tile use zero-padded
+    lanes that are never written out.  Returns max x^2 like :func:`_lms_rows`,
+    gathered lane by lane inside the SIMD loop (plus the first and last sample of
+    each row).
     """
     # rows/steps arrive as run-time values on purpose: with a compile-time width, LLVM
     # unrolls the lane loop completely and then fails to vectorise it (measured: half
