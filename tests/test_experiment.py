@@ -43,3 +43,15 @@ def test_simulation_is_deterministic_for_a_seed():
     b = experiment.simulate(experiment.MODE1, n=5000, seed=11).pes
     c = experiment.simulate(experiment.MODE1, n=5000, seed=12).pes
     assert np.array_equal(a, b) and not np.array_equal(a, c)
+
+
+def test_drift_simulation_with_frozen_modes_equals_the_lti_run():
+    """simulate_drift (time-varying kernel, fleet's closed-loop matrices) with constant
+    mode frequencies is the same loop as simulate (python-control interconnection)."""
+    n = 6000
+    (f1, _), (f2, _) = experiment.MODE1.modes
+    drift = experiment.simulate_drift(experiment.MODE1, np.full(n, f1), np.full(n, f2), block=500, seed=3)
+    lti_run = experiment.simulate(experiment.MODE1, n=n, seed=3)
+    scale = np.max(np.abs(lti_run.pes))
+    assert np.max(np.abs(drift.pes - lti_run.pes)) < 1e-9 * scale
+    assert np.max(np.abs(drift.filtered - lti_run.filtered)) < 1e-9 * np.max(np.abs(lti_run.filtered))
