@@ -49,6 +49,7 @@ CASES = [
     (lti.zoh, (hdd.actuator(), -1.0), {}, ValueError, "Ts must be > 0"),
     (lti.simulate, (L, [1.0, np.nan]), {}, ValueError, "u must contain only finite"),
     (lti.simulate, (hdd.actuator(), np.ones(4)), {}, ValueError, "sys must be discrete"),
+    (lti.sampling_period, (hdd.actuator(),), {}, ValueError, "sys must be discrete"),
     # notch
     (notch.continuous, (0.0, -20.0, 0.3), {}, ValueError, "f_hz must be > 0"),
     (notch.continuous, (7400.0, 0.0, 0.3), {}, ValueError, "depth_db must be < 0 dB"),

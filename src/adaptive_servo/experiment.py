@@ -11,7 +11,6 @@ from dataclasses import dataclass, field
 
 import control
 import numpy as np
-from numba import njit
 from scipy import signal
 
 from . import estimator, hdd, lti, notch, paper
@@ -182,28 +181,6 @@ def corrected_estimate_hz(run, scenario, amplitude=1.0):
     return float(tones[i] + 0.5 * step * (y[i - 1] - y[i + 1]) / (y[i - 1] - 2 * y[i] + y[i + 1]))
 
 
-@njit(cache=True)
-def _run_blocks(Ms, Bes, Bds, Cps, Dps, block, e, d, out):
-    """Time-varying closed loop: matrices j = k // block drive sample k."""
-    n = e.size
-    nb, m, _ = Ms.shape
-    z = np.zeros(m)
-    zn = np.empty(m)
-    for k in range(n):
-        j = min(k // block, nb - 1)
-        acc = Dps[j] * d[k]
-        for i in range(m):
-            acc += Cps[j, i] * z[i]
-        out[k] = acc
-        for i in range(m):
-            s = Bes[j, i] * e[k] + Bds[j, i] * d[k]
-            for q in range(m):
-                s += Ms[j, i, q] * z[q]
-            zn[i] = s
-        for i in range(m):
-            z[i] = zn[i]
-
-
 def simulate_drift(scenario, f1_hz, f2_hz, block=227, seed=0, amplitude=1.0):
     """Excite a loop whose modes drift: ``f1_hz``, ``f2_hz`` give each sample's mode
     frequencies (arrays of length n); the plant matrices are recomputed every ``block``
@@ -226,7 +203,9 @@ def simulate_drift(scenario, f1_hz, f2_hz, block=227, seed=0, amplitude=1.0):
     ext = estimator.excitation(scenario.tones_hz, Ts, n, amplitude)
     d = noise_to_pes(scenario.noise, n, Ts, rng) / PES_COUNTS_PER_UNIT
     pes = np.empty(n)
-    _run_blocks(M, Be, Bd, Cp, Dp, int(block), ext, d, pes)
+    # inputs (excitation, output noise): the excitation has no direct feedthrough
+    lti._run_blocks(M, np.stack([Be, Bd], axis=2), Cp, np.column_stack([np.zeros(starts.size), Dp]),
+                   int(block), np.column_stack([ext, d]), pes)
     pes *= PES_COUNTS_PER_UNIT
     b, a = scenario.bpf
     return Run(ext, pes, signal.lfilter(b, a, pes), 2000)

@@ -18,7 +18,7 @@ from scipy.optimize import brentq
 
 from . import paper
 from ._checks import below_nyquist, finite, finite_array, in_range, positive
-from .lti import frequency_response
+from .lti import frequency_response, sampling_period
 
 DEFAULT_MODES = ((paper.MODE1_HZ_ESTIMATED, 0.03), (paper.MODE2_HZ_ESTIMATED, 0.03))
 """Resonance modes ((f_hz, damping), ...) used when none are given.
@@ -268,15 +268,13 @@ def excitation_to_pes(modes=DEFAULT_MODES, notches=(), *, Ka=paper.KA, Ts=paper.
 
 # --- margins (frequency_response lives in lti and is re-exported here) ---------------
 
-def _f_grid(Ts, n=4000, f_min_hz=10.0):
-    if not Ts or Ts is True:
-        raise ValueError(f"sys must be discrete with a numeric dt, got dt={Ts!r}")
-    return np.geomspace(f_min_hz, 0.5 / Ts * (1 - 1e-6), n)
+def _f_grid(loop, n=4000, f_min_hz=10.0):
+    return np.geomspace(f_min_hz, 0.5 / sampling_period(loop) * (1 - 1e-6), n)
 
 
 def crossover_hz(loop, f_min_hz=10.0):
     """Lowest gain-crossover frequency of L: first f where abs(L) falls through 1."""
-    f = _f_grid(loop.dt, f_min_hz=f_min_hz)
+    f = _f_grid(loop, f_min_hz=f_min_hz)
     g = np.log(np.abs(frequency_response(loop, f)))
     idx = np.nonzero((g[:-1] > 0) & (g[1:] <= 0))[0]
     if idx.size == 0:
@@ -295,7 +293,7 @@ def phase_margin_deg(loop, f_min_hz=10.0):
 
 def phase_crossovers_hz(loop, f_min_hz=10.0):
     """Frequencies where the angle of L passes through -180 deg (L real and negative)."""
-    f = _f_grid(loop.dt, f_min_hz=f_min_hz)
+    f = _f_grid(loop, f_min_hz=f_min_hz)
     Lf = frequency_response(loop, f)
     # -L crosses the positive real axis where Im(-L) changes sign with Re(-L) > 0.
     im = np.imag(-Lf)

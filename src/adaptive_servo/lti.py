@@ -7,12 +7,18 @@ from numba import njit
 from ._checks import finite_array, positive
 
 
-def frequency_response(sys, f_hz):
-    """Complex response of a discrete SISO system at f_hz: C (zI - A)^-1 B + D, z = e^{j w Ts}."""
-    f = np.atleast_1d(finite_array("f_hz", f_hz, ndim=(0, 1)))
+def sampling_period(sys):
+    """dt of a discrete system; a continuous one (dt 0 or None) or dt=True is an error."""
     Ts = sys.dt
     if not Ts or Ts is True:
         raise ValueError(f"sys must be discrete with a numeric dt, got dt={Ts!r}")
+    return float(Ts)
+
+
+def frequency_response(sys, f_hz):
+    """Complex response of a discrete SISO system at f_hz: C (zI - A)^-1 B + D, z = e^{j w Ts}."""
+    f = np.atleast_1d(finite_array("f_hz", f_hz, ndim=(0, 1)))
+    Ts = sampling_period(sys)
     sys = control.ss(sys)
     A, B, C, D = (np.asarray(m, complex) for m in (sys.A, sys.B, sys.C, sys.D))
     z = np.exp(2j * np.pi * f * Ts)
@@ -42,24 +48,34 @@ def ss_arrays(sys):
 
 
 @njit(cache=True)
-def _state_space_run(A, B, C, D, u):
-    n_x = A.shape[0]
-    x = np.zeros(n_x)
-    nxt = np.empty(n_x)
-    y = np.empty(u.size)
-    for k in range(u.size):
-        uk = u[k]
-        acc = D * uk
-        for i in range(n_x):
-            acc += C[i] * x[i]
-        y[k] = acc
-        for i in range(n_x):
-            s = B[i] * uk
-            for j in range(n_x):
-                s += A[i, j] * x[j]
+def _run_blocks(A, B, C, D, block, u, out):
+    """Piecewise-constant state space from rest, compiled: sample k uses the matrices
+    j = min(k // block, nb - 1) in x(k+1) = A[j] x(k) + B[j] u(k), out(k) = C[j] x(k) + D[j] u(k).
+
+    A (nb, m, m), B (nb, m, p), C (nb, m), D (nb, p), u (n, p); out (n,) is filled.
+    One block is an LTI system (:func:`simulate`); many blocks are a plant whose
+    matrices switch as its modes drift (``experiment.simulate_drift``).
+    """
+    n, n_in = u.shape
+    nb, m, _ = A.shape
+    x = np.zeros(m)
+    nxt = np.empty(m)
+    for k in range(n):
+        j = min(k // block, nb - 1)
+        acc = 0.0
+        for q in range(n_in):
+            acc += D[j, q] * u[k, q]
+        for i in range(m):
+            acc += C[j, i] * x[i]
+        out[k] = acc
+        for i in range(m):
+            s = 0.0
+            for q in range(n_in):
+                s += B[j, i, q] * u[k, q]
+            for q in range(m):
+                s += A[j, i, q] * x[q]
             nxt[i] = s
         x, nxt = nxt, x
-    return y
 
 
 def simulate(sys, u):
@@ -70,9 +86,10 @@ def simulate(sys, u):
     (tested to 1e-12), in one compiled loop: python-control steps its state in a Python
     loop, which made the 40,000-sample closed-loop runs of the book cost 0.1 s each.
     """
-    Ts = sys.dt
-    if not Ts or Ts is True:
-        raise ValueError(f"sys must be discrete with a numeric dt, got dt={Ts!r}")
+    sampling_period(sys)
     u = finite_array("u", u, ndim=1)
     A, B, C, D = ss_arrays(sys)
-    return _state_space_run(A, B, C, D, np.ascontiguousarray(u))
+    y = np.empty(u.size)
+    _run_blocks(A[None], B[None, :, None], C[None], np.array([[D]]), max(u.size, 1),
+               np.ascontiguousarray(u[:, None]), y)
+    return y
