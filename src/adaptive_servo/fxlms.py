@@ -485,7 +485,12 @@ def transition_matrix(Gu, d, v, mu, *, normalised=False, update_sign=-1):
     return _transition_kernel(Au, Bu, Cu, Du, d, v, mu, bool(normalised), float(update_sign))
 
 
-def _floquet_tone(Gu, Gu_hat, f_hz, Ts, phase):
+_FLOQUET_PHASE = 0.3
+"""Reference phase [rad] of the tone behind the Floquet radius, shared by
+:func:`floquet_radius`, :func:`exact_mu_limit` and :func:`convergence_map`."""
+
+
+def _floquet_tone(Gu, Gu_hat, f_hz, Ts, phase=_FLOQUET_PHASE):
     """What the Floquet radius of a tone needs and does not depend on mu: the plant
     arrays, one period of d and v (with one sample before it), and the period."""
     from fractions import Fraction
@@ -504,7 +509,8 @@ def _floquet_rho(tone_setup, mu, normalised, update_sign):
     return float(np.max(np.abs(np.linalg.eigvals(Phi))) ** (1.0 / period))
 
 
-def floquet_radius(Gu, Gu_hat, f_hz, Ts, mu, *, normalised=False, update_sign=-1, phase=0.3):
+def floquet_radius(Gu, Gu_hat, f_hz, Ts, mu, *, normalised=False, update_sign=-1,
+                   phase=_FLOQUET_PHASE):
     """Per-sample spectral radius of the exact FXLMS loop for a tone at f_hz.
 
     Requires f_hz Ts rational with a period of at most 600 samples; the reference and
@@ -543,7 +549,7 @@ def exact_mu_limit(Gu, Gu_hat, f_hz, Ts, *, normalised=False, lo=1e-5, hi=1e3, i
     lo, hi = positive("lo", lo), positive("hi", hi)
     if hi <= lo:
         raise ValueError(f"hi must exceed lo, got lo={lo:g}, hi={hi:g}")
-    setup = _floquet_tone(Gu, Gu_hat, f_hz, Ts, 0.3)    # the default phase of floquet_radius
+    setup = _floquet_tone(Gu, Gu_hat, f_hz, Ts)
 
     def unstable(mu):
         return _floquet_rho(setup, mu, normalised, -1) >= 1.0
@@ -615,23 +621,23 @@ def convergence_map(Gu, Gd, f_hz, Ts, phases_deg, mu_v2, *, magnitude=1.0, seeds
     rng = np.random.default_rng(0)
     W = np.array(ideal_compensator(Gu, Gd, f_hz, Ts))
     V = float(magnitude and abs(frequency_response(Gu, f_hz)) / magnitude)
+    mu_sim = mus if normalised else mus / V**2        # the step sizes simulate() takes
     rows_d, rows_v, rows_mu, rows_w0 = [], [], [], []
     rho = np.empty((phases.size, mus.size))
     for i, ang in enumerate(phases):
         P = magnitude * np.exp(1j * np.radians(ang))
         g = model_for_ratio(Gu, P, f_hz, Ts)
-        setup = _floquet_tone(Gu, ratio_model(Gu, P, f_hz, Ts), f_hz, Ts, 0.3)
-        for j, m in enumerate(mus):
-            rho[i, j] = _floquet_rho(setup, m if normalised else m / V**2, normalised, -1)
+        setup = _floquet_tone(Gu, ratio_model(Gu, P, f_hz, Ts), f_hz, Ts)
+        rho[i] = [_floquet_rho(setup, mu, normalised, -1) for mu in mu_sim]
         for _ in range(seeds):
             d = tone(f_hz, Ts, n, phase=rng.uniform(0, 2 * np.pi))
             v = signal.lfilter(g, [1.0], d)
             ang0 = rng.uniform(0, 2 * np.pi)
             w0 = W - np.array([np.cos(ang0), np.sin(ang0)])
-            for m in mus:
+            for mu in mu_sim:
                 rows_d.append(d)
                 rows_v.append(v)
-                rows_mu.append(m if normalised else m / V**2)
+                rows_mu.append(mu)
                 rows_w0.append(w0)
     with warnings.catch_warnings():       # a map crosses the bounds on purpose
         warnings.simplefilter("ignore", StepSizeWarning)
