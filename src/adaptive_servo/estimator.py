@@ -283,8 +283,9 @@ def _lms_interleaved(xt, mu, lam0, every, out, final):
     for k in range(2):
         for b in range(batch):
             g[b] = max(g[b], xt[k, b] * xt[k, b])
-        if (k + 1) % every == 0 and k // every < n_out:
-            out[k // every, :] = lam0
+        j = (k + 1) // every - 1
+        if (k + 1) % every == 0 and j < n_out:
+            out[j, :] = lam0
     for k in range(2, n):
         x0 = xt[k]
         x1 = xt[k - 1]
