@@ -12,13 +12,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._checks import finite, finite_array, in_range, positive, positive_array
+from .estimator import fir_output, lambda_star as optimum_lambda
 
 
 def q(x, lam_star):
     """q_k = x_{k-1} (x_k - 2 lambda* x_{k-1} + x_{k-2}) / 2, eq. (33), for k >= 2."""
     x = finite_array("x", x, ndim=1)
-    lam_star = in_range("lam_star", lam_star, -1.0, 1.0)
-    return 0.5 * x[1:-1] * (x[2:] - 2 * lam_star * x[1:-1] + x[:-2])
+    return 0.5 * x[1:-1] * fir_output(x, in_range("lam_star", lam_star, -1.0, 1.0))
 
 
 def excitation_level(x, h):
@@ -46,7 +46,7 @@ def measure(x, h, lam_star=None):
     """gamma (35), delta for window h (36) and M (37) of a signal; lambda* defaults to (21)."""
     x = finite_array("x", x, ndim=1)
     if lam_star is None:
-        lam_star = float(np.dot(x[1:], x[:-1]) / np.dot(x, x))
+        lam_star = optimum_lambda(x)
     qk = q(x, lam_star)
     return Assumptions(gamma=float(np.max(x * x)), h=int(h), delta=excitation_level(x, h),
                        M=float(np.max(np.abs(qk))), lam_star=float(lam_star))
@@ -82,17 +82,14 @@ def bound_limit(M, delta, h):
 def m_bound(x, lam_star):
     """Right side of (41): sqrt(gamma) max_k abs(y*_k) / 2, with y* of (42)."""
     x = finite_array("x", x, ndim=1)
-    lam_star = in_range("lam_star", lam_star, -1.0, 1.0)
-    y_star = x[2:] - 2 * lam_star * x[1:-1] + x[:-2]
+    y_star = fir_output(x, in_range("lam_star", lam_star, -1.0, 1.0))
     return 0.5 * np.sqrt(np.max(x * x)) * np.max(np.abs(y_star))
 
 
 def y_star_bound(amplitudes, tones_hz, f_r_hz, Ts):
     """Right side of (46): sum_i 2 abs(a_i) abs(cos(w_i Ts) - cos(w_r Ts))."""
-    a = finite_array("amplitudes", amplitudes, ndim=1)
-    w = 2 * np.pi * finite_array("tones_hz", tones_hz, ndim=1) * positive("Ts", Ts)
-    wr = 2 * np.pi * finite("f_r_hz", f_r_hz) * Ts
-    return float(np.sum(2 * np.abs(a) * np.abs(np.cos(w) - np.cos(wr))))
+    lam_r = np.cos(2 * np.pi * finite("f_r_hz", f_r_hz) * positive("Ts", Ts))
+    return y_star_bound_exact(amplitudes, tones_hz, lam_r, Ts)
 
 
 def y_star_bound_exact(amplitudes, tones_hz, lam_star, Ts):
