@@ -96,6 +96,8 @@ CASES = [
     (experiment.tone_responses, (X[:3], [7000.0, 7100.0], TS), {}, ValueError, "record must hold at least"),
     (experiment.open_loop_from_closed, ([1.0, 2.0], [1.0]), {}, ValueError, "must have one shape"),
     (experiment.simulate_drift, (experiment.MODE1, [7400.0] * 3, [10050.0] * 2), {}, ValueError, "must have one shape"),
+    (experiment.parabolic_peak, ([1.0, 2.0], [0.0, 1.0]), {}, ValueError, "y must have 2 "),
+    (experiment.parabolic_peak, ([1.0, 2.0, 3.0], [0.0, 1.0]), {}, ValueError, "along its last axis"),
     (experiment.fft_peak_track, (X, TS, 4, 10, 100.0, 200.0), {}, ValueError, "n_fft must be an integer in"),
     (experiment.fft_peak_track, (X, TS, 64, 10, 300.0, 200.0), {}, ValueError, "need 0 <= f_lo_hz < f_hi_hz"),
     # fleet

@@ -55,3 +55,15 @@ def test_drift_simulation_with_frozen_modes_equals_the_lti_run():
     scale = np.max(np.abs(lti_run.pes))
     assert np.max(np.abs(drift.pes - lti_run.pes)) < 1e-9 * scale
     assert np.max(np.abs(drift.filtered - lti_run.filtered)) < 1e-9 * np.max(np.abs(lti_run.filtered))
+
+
+def test_parabolic_peak_finds_the_vertex_of_a_sampled_parabola():
+    grid = np.linspace(7000.0, 8000.0, 21)              # 50-Hz steps
+    vertex = np.array([7040.0, 7433.3, 7960.0, 6900.0, 8100.0])
+    y = -((grid[None, :] - vertex[:, None]) / 300.0) ** 2
+    position, interior = experiment.parabolic_peak(grid, y)
+    assert np.array_equal(interior, [True, True, True, False, False])
+    assert np.max(np.abs(position[:3] - vertex[:3])) < 1e-9
+    assert np.array_equal(position[3:], [7000.0, 8000.0])      # ends: the grid point itself
+    single, inside = experiment.parabolic_peak(grid, y[1])
+    assert inside and single == pytest.approx(7433.3, abs=1e-9)

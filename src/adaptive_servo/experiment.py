@@ -156,6 +156,32 @@ def open_loop_from_closed(T_tones, C_tones):
     return -T_tones / (1 + C_tones * T_tones)
 
 
+def _parabolic_offset(y_left, y_mid, y_right):
+    """Vertex of the parabola through three equally spaced samples, in grid steps from
+    the middle one (within +-0.5 when the middle sample is the largest)."""
+    return 0.5 * (y_left - y_right) / (y_left - 2 * y_mid + y_right)
+
+
+def parabolic_peak(grid, y):
+    """Peak of y sampled on an evenly spaced ``grid`` (last axis), refined by
+    a parabola through the largest sample and its two neighbours.
+
+    Returns (position, interior): a maximum at either end of the grid cannot be
+    refined, and there the position is that grid point and ``interior`` is False.
+    """
+    grid = finite_array("grid", grid, ndim=1)
+    y = np.asarray(y, float)
+    if y.shape[-1] != grid.size or grid.size < 3:
+        raise ValueError(f"y must have {grid.size} (>= 3) samples along its last axis, got {y.shape}")
+    top = np.argmax(y, axis=-1)
+    interior = (top > 0) & (top < grid.size - 1)
+    i = np.clip(top, 1, grid.size - 2)[..., None]
+    left, mid, right = (np.take_along_axis(y, i + s, axis=-1)[..., 0] for s in (-1, 0, 1))
+    with np.errstate(divide="ignore", invalid="ignore"):    # edge rows are discarded below
+        refined = grid[i[..., 0]] + (grid[1] - grid[0]) * _parabolic_offset(left, mid, right)
+    return np.where(interior, refined, grid[top]), interior
+
+
 def corrected_estimate_hz(run, scenario, amplitude=1.0):
     """Resonance frequency from a run with the closed-loop bias removed (this book's).
 
@@ -173,12 +199,7 @@ def corrected_estimate_hz(run, scenario, amplitude=1.0):
     T_tones = T_tones * np.exp(-2j * np.pi * tones * Ts * run.settle)   # record starts at settle
     C = hdd.frequency_response(hdd.controller(Ts=Ts), tones)
     mode = np.abs(open_loop_from_closed(T_tones, C)) * (2 * np.pi * tones) ** 2
-    y = np.log(mode)
-    i = int(np.argmax(y))
-    if i == 0 or i == y.size - 1:
-        return float(tones[i])
-    step = tones[1] - tones[0]
-    return float(tones[i] + 0.5 * step * (y[i - 1] - y[i + 1]) / (y[i - 1] - 2 * y[i] + y[i + 1]))
+    return float(parabolic_peak(tones, np.log(mode))[0])
 
 
 def simulate_drift(scenario, f1_hz, f2_hz, block=227, seed=0, amplitude=1.0):
@@ -232,8 +253,7 @@ def fft_peak_track(x, Ts, n_fft, hop, f_lo_hz, f_hi_hz):
     for end in range(n_fft, len(x) + 1, int(hop)):
         spec = np.log(np.abs(np.fft.rfft(win * x[end - n_fft:end])) + 1e-300)
         i = band[np.argmax(spec[band])]
-        y0, y1, y2 = spec[i - 1], spec[i], spec[i + 1]
-        delta = 0.5 * (y0 - y2) / (y0 - 2 * y1 + y2)
         ends.append(end - 1)
-        out.append(freqs[i] + delta * (freqs[1] - freqs[0]))
+        offset = _parabolic_offset(spec[i - 1], spec[i], spec[i + 1])
+        out.append(freqs[i] + offset * (freqs[1] - freqs[0]))
     return np.array(ends), np.array(out)
