@@ -140,6 +140,22 @@ def test_batch_equals_single(models):
         assert np.max(np.abs(batch["w"][i] - single["w"])) < 1e-12
 
 
+@pytest.mark.parametrize("with_noise", [False, True])
+def test_shared_signals_equal_explicit_copies(models, with_noise):
+    """signal_index lets runs share d and v; the result equals copying the rows."""
+    Gu, Gd, GA, GB = models
+    d = np.vstack([fxlms.tone(F, T, 700, phase=p) for p in (0.2, 1.4)])
+    v = np.vstack([fxlms.filtered_reference(G, row) for G, row in zip((GA, GB), d)])
+    index = np.array([1, 0, 1, 1, 0])
+    mus = np.array([0.05, 0.1, 0.2, 0.3, 0.4])
+    w_init = np.random.default_rng(2).standard_normal((5, 2))
+    noise = 0.01 * np.random.default_rng(3).standard_normal((5, 700)) if with_noise else None
+    shared = fxlms.simulate(Gu, Gd, d, v, mus, w_init=w_init, noise=noise, signal_index=index)
+    copied = fxlms.simulate(Gu, Gd, d[index], v[index], mus, w_init=w_init, noise=noise)
+    assert shared["w"].shape == (5, 700, 2)
+    assert np.array_equal(shared["w"], copied["w"]) and np.array_equal(shared["stats"], copied["stats"])
+
+
 def test_printed_sign_diverges_and_ours_converges(models):
     Gu, Gd, _, GB = models
     W = np.array(fxlms.ideal_compensator(Gu, Gd, F, T))

@@ -219,14 +219,16 @@ def q2(v, P, f_hz, Ts, mu):
 # --- simulation: plant, compensator and update in one compiled loop ----------------------
 
 @njit(cache=True)
-def _fxlms_kernel(Au, Bu, Cu, Du, d, v, yd, mu, w_init, w_true, start, sign, normalised,
-                  every, out_w, out_y, stats):
-    """One pass over every row: u = W^T [d_k, d_{k-1}], y = Gu u + yd, W += sign g x y.
+def _fxlms_kernel(Au, Bu, Cu, Du, d, v, yd, sig, ysig, mu, w_init, w_true, start, sign,
+                  normalised, every, out_w, out_y, stats):
+    """One pass per run b: u = W^T [d_k, d_{k-1}], y = Gu u + yd, W += sign g x y, with
+    d and v from row sig[b] and yd from row ysig[b] (runs may share their signals).
 
     stats[b] = (final abs(eps), max abs(eps), largest one-step relative growth of abs(eps) after
     start while abs(eps) > 1e-9 abs(eps_0), sum y^2 after start).
     """
-    batch, n = d.shape
+    batch = sig.size
+    n = d.shape[1]
     nu = Au.shape[0]
     n_out = out_w.shape[1]
     xu = np.empty(nu)
@@ -246,11 +248,13 @@ def _fxlms_kernel(Au, Bu, Cu, Du, d, v, yd, mu, w_init, w_true, start, sign, nor
         growth = -np.inf
         energy = 0.0
         j = 0
+        s = sig[b]
+        sy = ysig[b]
         for k in range(n):
-            dk = d[b, k]
-            vk = v[b, k]
+            dk = d[s, k]
+            vk = v[s, k]
             u = w0 * dk + w1 * d_prev
-            y = Du * u + yd[b, k]
+            y = Du * u + yd[sy, k]
             for i in range(nu):
                 y += Cu[i] * xu[i]
             if k >= start:
@@ -291,7 +295,8 @@ def _fxlms_kernel(Au, Bu, Cu, Du, d, v, yd, mu, w_init, w_true, start, sign, nor
 
 
 def simulate(Gu, Gd, d, v, mu, *, w_init=(0.0, 0.0), w_true=(0.0, 0.0), start=0,
-             normalised=False, update_sign=-1, noise=None, every=1, keep=True):
+             normalised=False, update_sign=-1, noise=None, every=1, keep=True,
+             signal_index=None):
     """Run FXLMS (5) or normalised FXLMS (28) on the plant (1) with u = W^T xi.
 
     Parameters
@@ -316,6 +321,10 @@ def simulate(Gu, Gd, d, v, mu, *, w_init=(0.0, 0.0), w_true=(0.0, 0.0), start=0,
         Keep every ``every``-th sample of the trajectories.
     keep : bool
         If False, return only the final taps and the statistics.
+    signal_index : int array (runs,), optional
+        Run b uses row ``signal_index[b]`` of ``d`` and ``v``, so that many runs (step
+        sizes, initial taps) share one reference without copies; ``mu``, ``w_init``,
+        ``w_true`` and ``noise`` then count runs.  Default: one run per row.
 
     Returns
     -------
@@ -327,9 +336,18 @@ def simulate(Gu, Gd, d, v, mu, *, w_init=(0.0, 0.0), w_true=(0.0, 0.0), start=0,
     v = finite_array("v", v, ndim=(1, 2))
     if v.shape != d.shape:
         raise ValueError(f"v must have the shape of d {d.shape}, got {v.shape}")
-    single = d.ndim == 1
+    single = d.ndim == 1 and signal_index is None
     d2, v2 = np.atleast_2d(d), np.atleast_2d(v)
-    batch, n = d2.shape
+    n_signals, n = d2.shape
+    if signal_index is None:
+        sig = np.arange(n_signals)
+    else:
+        sig = np.asarray(signal_index)
+        if (sig.ndim != 1 or sig.dtype.kind not in "iu" or sig.size == 0
+                or sig.min() < 0 or sig.max() >= n_signals):
+            raise ValueError(f"signal_index must be a 1-D integer array with entries in "
+                             f"[0, {n_signals - 1}], got {signal_index!r}")
+    batch = sig.size
     mu_arr = np.broadcast_to(positive_array("mu", mu), (batch,)).copy()
     if update_sign not in (-1, 1):
         raise ValueError(f"update_sign must be -1 or +1, got {update_sign!r}")
@@ -340,18 +358,22 @@ def simulate(Gu, Gd, d, v, mu, *, w_init=(0.0, 0.0), w_true=(0.0, 0.0), start=0,
         raise ValueError(f"Gu and Gd must share one sampling period, got {Gu.dt} and {Gd.dt}")
     # (21): with a perfect model (P = 1) the mean converges only for mu V^2 < 2, and the
     # normalised update (28) only for mu < 2 (29 with X = 1, doubled); beyond, no bound holds.
-    V2 = np.max(v2 * v2, axis=1)
+    V2 = np.max(v2 * v2, axis=1)[sig]
     excess = mu_arr >= 2.0 if normalised else mu_arr * V2 >= 2.0
     if np.any(excess):
         warnings.warn(f"{int(excess.sum())} run(s) have a step size beyond (21) even for a perfect "
                       "model (mu V^2 >= 2, or mu >= 2 normalised); expect divergence",
                       StepSizeWarning, stacklevel=2)
     yd = disturbance_output(Gd, d2)
+    ysig = sig
     if noise is not None:
         noise = finite_array("noise", noise, ndim=(1, 2))
-        if noise.shape != d.shape:
-            raise ValueError(f"noise must have the shape of d {d.shape}, got {noise.shape}")
-        yd = yd + np.atleast_2d(noise)
+        want = d.shape if signal_index is None else (batch, n)
+        if noise.shape != want:
+            raise ValueError(f"noise must have the shape of d (one row per run) {want}, "
+                             f"got {noise.shape}")
+        yd = yd[sig] + np.atleast_2d(noise)       # noise is per run: one yd row each
+        ysig = np.arange(batch)
     w0 = np.ascontiguousarray(np.broadcast_to(np.asarray(w_init, float), (batch, 2)))
     wt = np.ascontiguousarray(np.broadcast_to(np.asarray(w_true, float), (batch, 2)))
     Au, Bu, Cu, Du = ss_arrays(Gu)
@@ -361,8 +383,9 @@ def simulate(Gu, Gd, d, v, mu, *, w_init=(0.0, 0.0), w_true=(0.0, 0.0), start=0,
     stats = np.empty((batch, 4))
     with np.errstate(over="ignore", invalid="ignore"):
         _fxlms_kernel(Au, Bu, Cu, Du, np.ascontiguousarray(d2), np.ascontiguousarray(v2),
-                      np.ascontiguousarray(yd), mu_arr, w0, wt, int(start), float(update_sign),
-                      bool(normalised), every, out_w, out_y, stats)
+                      np.ascontiguousarray(yd), sig.astype(np.int64), ysig.astype(np.int64),
+                      mu_arr, w0, wt, int(start), float(update_sign), bool(normalised), every,
+                      out_w, out_y, stats)
     w_final = out_w[:, -1, :] if n_out else None
     result = {"w": out_w, "y": out_y, "stats": stats, "w_final": w_final}
     if single:
@@ -622,7 +645,7 @@ def convergence_map(Gu, Gd, f_hz, Ts, phases_deg, mu_v2, *, magnitude=1.0, seeds
     W = np.array(ideal_compensator(Gu, Gd, f_hz, Ts))
     V = float(magnitude and abs(frequency_response(Gu, f_hz)) / magnitude)
     mu_sim = mus if normalised else mus / V**2        # the step sizes simulate() takes
-    rows_d, rows_v, rows_mu, rows_w0 = [], [], [], []
+    rows_d, rows_v, rows_w0 = [], [], []             # one signal per (angle, seed)
     rho = np.empty((phases.size, mus.size))
     for i, ang in enumerate(phases):
         P = magnitude * np.exp(1j * np.radians(ang))
@@ -631,19 +654,17 @@ def convergence_map(Gu, Gd, f_hz, Ts, phases_deg, mu_v2, *, magnitude=1.0, seeds
         rho[i] = [_floquet_rho(setup, mu, normalised, -1) for mu in mu_sim]
         for _ in range(seeds):
             d = tone(f_hz, Ts, n, phase=rng.uniform(0, 2 * np.pi))
-            v = signal.lfilter(g, [1.0], d)
+            rows_d.append(d)
+            rows_v.append(signal.lfilter(g, [1.0], d))
             ang0 = rng.uniform(0, 2 * np.pi)
-            w0 = W - np.array([np.cos(ang0), np.sin(ang0)])
-            for mu in mu_sim:
-                rows_d.append(d)
-                rows_v.append(v)
-                rows_mu.append(mu)
-                rows_w0.append(w0)
+            rows_w0.append(W - np.array([np.cos(ang0), np.sin(ang0)]))
+    # every signal runs with every step size: run (signal j, mu m) is j * n_mu + m
+    index = np.repeat(np.arange(len(rows_d)), mus.size)
     with warnings.catch_warnings():       # a map crosses the bounds on purpose
         warnings.simplefilter("ignore", StepSizeWarning)
-        res = simulate(Gu, Gd, np.array(rows_d), np.array(rows_v), np.array(rows_mu),
-                       w_init=np.array(rows_w0), w_true=W, start=start, normalised=normalised,
-                       keep=False)
+        res = simulate(Gu, Gd, np.array(rows_d), np.array(rows_v), np.tile(mu_sim, len(rows_d)),
+                       w_init=np.repeat(rows_w0, mus.size, axis=0), w_true=W, start=start,
+                       normalised=normalised, keep=False, signal_index=index)
     stats = res["stats"].reshape(phases.size, seeds, mus.size, 4).transpose(0, 2, 1, 3)
     return {"cls": classify(stats), "stats": stats, "phases_deg": phases, "mu_v2": mus,
             "V": V, "rho": rho, "W": W}
