@@ -270,3 +270,65 @@ def test_compiled_transition_matrix_equals_plain_products(models, normalised, up
         ref = transition_reference(Gu, d, v, 0.2, normalised, update_sign)
         assert got.shape == ref.shape
         assert np.max(np.abs(got - ref)) < 1e-12 * np.max(np.abs(ref))
+
+
+def test_update_first_timing_matches_plain_loop_and_its_transition_matrix(models):
+    """u(k) = W(k+1)^T xi(k): plain loop oracle, and the homogeneous loop's matrix product."""
+    Gu, Gd, _, GB = models
+    rng = np.random.default_rng(3)
+    d = rng.standard_normal(400)
+    v = fxlms.filtered_reference(GB, d)
+    got = fxlms.simulate(Gu, Gd, d, v, 0.05, w_init=(0.1, -0.2), update_first=True)
+    A, B, C = np.asarray(Gu.A), np.asarray(Gu.B)[:, 0], np.asarray(Gu.C)[0]
+    yd = fxlms.disturbance_output(Gd, d)[0]
+    x, w, ws = np.zeros(2), np.array([0.1, -0.2]), []
+    for k in range(400):
+        y = C @ x + yd[k]
+        w = w - 0.05 * np.array([v[k], v[k - 1] if k else 0.0]) * y
+        x = A @ x + B * (w[0] * d[k] + w[1] * (d[k - 1] if k else 0.0))
+        ws.append(w.copy())
+    assert np.max(np.abs(got["w"] - np.array(ws))) < 1e-12
+    # without disturbance output the taps and plant state evolve by the transition matrix
+    Phi = fxlms.transition_matrix(Gu, d[99:300], v[99:300], 0.05, update_first=True)
+    plain = fxlms.transition_matrix(Gu, d[99:300], v[99:300], 0.05)
+    assert np.max(np.abs(Phi - plain)) > 1e-3, "the two timings are different systems"
+    zero = fxlms.plant(K=0.0)[1]
+    run = fxlms.simulate(Gu, zero, d[:300], v[:300], 0.05, w_init=(0.1, -0.2), update_first=True,
+                         start=0)
+    # z(k) = [taps before update k, plant state x(k)]; the window maps z(100) to z(300)
+    z = np.concatenate([run["w"][99], _plant_state(Gu, d, run["w"], 100)])
+    z_end = np.concatenate([run["w"][299], _plant_state(Gu, d, run["w"], 300)])
+    assert np.allclose(Phi @ z, z_end, rtol=1e-9, atol=1e-12)
+
+
+def _plant_state(Gu, d, w, k):
+    """Plant state x(k) driven by u(j) = w(j)^T [d_j, d_{j-1}], j < k (w(j) after update j)."""
+    A, B = np.asarray(Gu.A), np.asarray(Gu.B)[:, 0]
+    x = np.zeros(A.shape[0])
+    for j in range(k):
+        x = A @ x + B * (w[j, 0] * d[j] + w[j, 1] * (d[j - 1] if j else 0.0))
+    return x
+
+
+def test_update_first_exact_limits_of_cases_a_and_b(models):
+    """The timing moves the exact limits: A 0.240 -> 0.634, B 0.812 -> 0.642 (Floquet)."""
+    Gu, _, GA, GB = models
+    limits = {(name, uf): fxlms.exact_mu_limit(Gu, G, F, T, update_first=uf)
+              for name, G in (("A", GA), ("B", GB)) for uf in (False, True)}
+    assert abs(limits["A", False] - 0.2396) < 5e-4 and abs(limits["B", False] - 0.8124) < 5e-4
+    assert abs(limits["A", True] - 0.6340) < 5e-4 and abs(limits["B", True] - 0.6422) < 5e-4
+    for name, G in (("A", GA), ("B", GB)):
+        lim = limits[name, True]
+        assert fxlms.floquet_radius(Gu, G, F, T, 0.97 * lim, update_first=True) < 1
+        assert fxlms.floquet_radius(Gu, G, F, T, 1.03 * lim, update_first=True) > 1
+
+
+def test_update_first_needs_a_plant_without_direct_term(models):
+    import control
+    Gu = models[0]
+    direct = control.ss(Gu.A, Gu.B, Gu.C, [[0.5]], Gu.dt)
+    d = fxlms.tone(F, T, 50)
+    with pytest.raises(ValueError, match="without direct term"):
+        fxlms.simulate(direct, models[1], d, d, 0.1, update_first=True)
+    with pytest.raises(ValueError, match="update_first must be True or False"):
+        fxlms.simulate(Gu, models[1], d, d, 0.1, update_first="yes")

@@ -34,16 +34,52 @@ def test_nan_never_agrees_and_bad_expect_raises():
         report.Comparison("z", "", 1.0, 1.0, 1.0, expect="maybe")
 
 
-def test_markdown_lists_every_row():
-    rows = [report.Comparison("a", "s", 1.0, 1.0, 0.1), report.Comparison("b", "s", 2.0, 2.0, 0.1)]
-    text = report.markdown(rows)
-    assert text.count("\n") == 4 and "| a |" in text and "| b |" in text
+def test_comparison_table_is_html_with_every_row():
+    rows = [report.Comparison("a", "s", 1.0, 1.0, 0.1, unit="Hz"), report.Comparison("b", "s", 2.0, 2.5, 0.1)]
+    t = report.comparison_table(rows)
+    page = t._repr_html_()
+    assert page.startswith("<table") and page.count("<tr>") == 3
+    assert "<td class=\"num\">1 Hz</td>" in page and "UNEXPECTED" in page
+    assert "|" not in page
 
 
-def test_pipes_in_cells_are_escaped():
-    text = report.markdown([report.Comparison("|H| at fc", "eq. (12)", 1.0, 1.0, 0.1, why="|a| < 1")])
-    row = text.splitlines()[2]
-    assert row.count("|") - row.count("\\|") == 9
+def test_cells_are_escaped_and_rows_must_match_columns():
+    t = report.table(("|H| [dB]", "note"), [(-3.0123, "<b>")], formats=(".1f", None))
+    page = t._repr_html_()
+    assert "<td class=\"num\">-3.0</td>" in page and "&lt;b&gt;" in page
+    assert repr(t).splitlines()[2].startswith("-3.0")
+    with pytest.raises(ValueError, match="rows\\[0\\] has 1 cells"):
+        report.Table(("a", "b"), [("x",)])
+
+
+def test_findings_hold_only_inside_their_range_and_get_their_own_table():
+    inside = report.Finding("bias after correction", "study", 3.0, high=5.0, unit="Hz")
+    outside = report.Finding("fraction unstable", "study", 0.2, low=0.0, high=0.1)
+    assert inside.ok and not outside.ok and inside.range_text == "≤ 5 Hz"
+    with pytest.raises(AssertionError, match="fraction unstable: book 0.2 outside \\[0, 0.1\\]"):
+        report.assert_all([inside, outside])
+    both = report.comparison_table([inside, report.Comparison("a", "s", 1.0, 1.0, 0.1)])
+    assert both._repr_html_().count("<table") == 2
+    with pytest.raises(ValueError, match="give low, high or both"):
+        report.Finding("x", "s", 1.0)
+
+
+def test_assert_all_returns_nothing_and_rejects_other_rows():
+    assert report.assert_all([report.Comparison("a", "s", 1.0, 1.0, 0.1)]) is None
+    with pytest.raises(ValueError, match="rows\\[0\\] must be a Comparison or a Finding"):
+        report.assert_all([("a", 1.0)])
+
+
+def test_glue_stores_plain_python_numbers(monkeypatch):
+    import myst_nb
+    stored = {}
+    monkeypatch.setattr(myst_nb, "glue", lambda name, value, display: stored.update({name: value}))
+    import numpy as np
+    assert report.glue("f", np.float64(7.5)) == 7.5
+    report.glue("g", np.float64(7.5321), fmt=".1f")
+    assert type(stored["f"]) is float and stored["g"] == "7.5"
+    with pytest.raises(ValueError, match="name must be a non-empty string"):
+        report.glue("", 1.0)
 
 
 def test_rows_are_recorded_for_the_status_table_only_when_asked(tmp_path, monkeypatch):

@@ -218,11 +218,25 @@ def q2(v, P, f_hz, Ts, mu):
 
 # --- simulation: plant, compensator and update in one compiled loop ----------------------
 
+TIMINGS = {False: "u(k) = W(k)ᵀξ(k), then update", True: "update, then u(k) = W(k+1)ᵀξ(k)"}
+"""The two causal update timings (``update_first`` False/True) and how the book labels them."""
+
+
+def _check_timing(Gu, update_first):
+    if update_first not in (False, True):
+        raise ValueError(f"update_first must be True or False, got {update_first!r}")
+    if update_first and ss_arrays(Gu)[3] != 0:
+        raise ValueError("update_first=True needs a plant Gu without direct term (D = 0): "
+                         f"got D = {ss_arrays(Gu)[3]:g}, so u(k) would depend on itself")
+
+
 @njit(cache=True)
 def _fxlms_kernel(Au, Bu, Cu, Du, d, v, yd, sig, ysig, mu, w_init, w_true, start, sign,
-                  normalised, every, out_w, out_y, stats):
+                  normalised, update_first, every, out_w, out_y, stats):
     """One pass per run b: u = W^T [d_k, d_{k-1}], y = Gu u + yd, W += sign g x y, with
     d and v from row sig[b] and yd from row ysig[b] (runs may share their signals).
+    With ``update_first`` (only for Du = 0) y(k) is read first, W updated, and then
+    u(k) = W(k+1)^T xi(k) applied.
 
     stats[b] = (final abs(eps), max abs(eps), largest one-step relative growth of abs(eps) after
     start while abs(eps) > 1e-9 abs(eps_0), sum y^2 after start).
@@ -254,7 +268,7 @@ def _fxlms_kernel(Au, Bu, Cu, Du, d, v, yd, sig, ysig, mu, w_init, w_true, start
             dk = d[s, k]
             vk = v[s, k]
             u = w0 * dk + w1 * d_prev
-            y = Du * u + yd[sy, k]
+            y = yd[sy, k] if update_first else Du * u + yd[sy, k]
             for i in range(nu):
                 y += Cu[i] * xu[i]
             if k >= start:
@@ -274,6 +288,8 @@ def _fxlms_kernel(Au, Bu, Cu, Du, d, v, yd, sig, ysig, mu, w_init, w_true, start
                 if norm > max_norm:
                     max_norm = norm
                 energy += y * y
+            if update_first:
+                u = w0 * dk + w1 * d_prev
             for i in range(nu):
                 acc = Bu[i] * u
                 for m in range(nu):
@@ -295,8 +311,8 @@ def _fxlms_kernel(Au, Bu, Cu, Du, d, v, yd, sig, ysig, mu, w_init, w_true, start
 
 
 def simulate(Gu, Gd, d, v, mu, *, w_init=(0.0, 0.0), w_true=(0.0, 0.0), start=0,
-             normalised=False, update_sign=-1, noise=None, every=1, keep=True,
-             signal_index=None):
+             normalised=False, update_sign=-1, update_first=False, noise=None, every=1,
+             keep=True, signal_index=None):
     """Run FXLMS (5) or normalised FXLMS (28) on the plant (1) with u = W^T xi.
 
     Parameters
@@ -315,6 +331,11 @@ def simulate(Gu, Gd, d, v, mu, *, w_init=(0.0, 0.0), w_true=(0.0, 0.0), start=0,
         Adaptation starts at this sample (let the filters reach steady state first).
     update_sign : -1 or +1
         -1 is this book's convention (see the module docstring); +1 the printed one.
+    update_first : bool
+        Update timing.  False (the book's default): u(k) = W^(k)^T xi(k), then the
+        update with y(k).  True: y(k) is read, W^(k+1) computed, and u(k) = W^(k+1)^T xi(k)
+        applied.  Both are causal because the ZOH plant has no direct term (Du = 0,
+        checked); the paper's equations do not fix the choice (see :data:`TIMINGS`).
     noise : array like ``d`` or None
         Added to y (measurement noise).
     every : int
@@ -351,6 +372,7 @@ def simulate(Gu, Gd, d, v, mu, *, w_init=(0.0, 0.0), w_true=(0.0, 0.0), start=0,
     mu_arr = np.broadcast_to(positive_array("mu", mu), (batch,)).copy()
     if update_sign not in (-1, 1):
         raise ValueError(f"update_sign must be -1 or +1, got {update_sign!r}")
+    _check_timing(Gu, update_first)
     every = int(every)
     if every < 1:
         raise ValueError(f"every must be an integer >= 1, got {every!r}")
@@ -384,8 +406,8 @@ def simulate(Gu, Gd, d, v, mu, *, w_init=(0.0, 0.0), w_true=(0.0, 0.0), start=0,
     with np.errstate(over="ignore", invalid="ignore"):
         _fxlms_kernel(Au, Bu, Cu, Du, np.ascontiguousarray(d2), np.ascontiguousarray(v2),
                       np.ascontiguousarray(yd), sig.astype(np.int64), ysig.astype(np.int64),
-                      mu_arr, w0, wt, int(start), float(update_sign), bool(normalised), every,
-                      out_w, out_y, stats)
+                      mu_arr, w0, wt, int(start), float(update_sign), bool(normalised),
+                      bool(update_first), every, out_w, out_y, stats)
     w_final = out_w[:, -1, :] if n_out else None
     result = {"w": out_w, "y": out_y, "stats": stats, "w_final": w_final}
     if single:
@@ -455,7 +477,7 @@ def chirp(f0_hz, f1_hz, duration_s, Ts):
 
 
 @njit(cache=True)
-def _transition_kernel(Au, Bu, Cu, Du, d, v, mu, normalised, sign):
+def _transition_kernel(Au, Bu, Cu, Du, d, v, mu, normalised, sign, update_first=False):
     """Product M(n-1) ... M(1) of :func:`transition_matrix`, by explicit small loops
     (the matrices are 4 x 4 or 5 x 5, where a BLAS call costs more than the work)."""
     nu = Au.shape[0]
@@ -479,6 +501,11 @@ def _transition_kernel(Au, Bu, Cu, Du, d, v, mu, normalised, sign):
             M[1, 2 + j] = sg * x1 * Cu[j]
             M[2 + j, 0] = Bu[j] * d[k]
             M[2 + j, 1] = Bu[j] * d[k - 1]
+        if update_first:          # u(k) = W(k+1)^T xi adds s g (xi^T x) Bu Cu to Au (Du = 0)
+            c = sg * (d[k] * x0 + d[k - 1] * x1)
+            for i in range(nu):
+                for j in range(nu):
+                    M[2 + i, 2 + j] = Au[i, j] + c * Bu[i] * Cu[j]
         for i in range(m):
             for j in range(m):
                 acc = 0.0
@@ -489,7 +516,7 @@ def _transition_kernel(Au, Bu, Cu, Du, d, v, mu, normalised, sign):
     return Phi
 
 
-def transition_matrix(Gu, d, v, mu, *, normalised=False, update_sign=-1):
+def transition_matrix(Gu, d, v, mu, *, normalised=False, update_sign=-1, update_first=False):
     """Exact one-pass transition of the homogeneous FXLMS loop along given d and v.
 
     With z = [W^, Gu state], one sample maps z(k+1) = M(k) z(k),
@@ -497,6 +524,7 @@ def transition_matrix(Gu, d, v, mu, *, normalised=False, update_sign=-1):
     x = [v_k, v_{k-1}], g = mu (or mu / x^T x).  Over one period of a periodic
     reference the product's spectral radius decides stability exactly (Floquet), no
     averaging involved.  ``d`` and ``v`` must include one sample before the window.
+    With ``update_first`` (Du = 0) the lower-right block is Au + s g (xi^T x) Bu Cu.
     Compiled (numba); the plain matrix-product loop is the oracle in the tests.
     """
     d = finite_array("d", d, ndim=1)
@@ -504,8 +532,10 @@ def transition_matrix(Gu, d, v, mu, *, normalised=False, update_sign=-1):
     if v.shape != d.shape:
         raise ValueError(f"v must have the shape of d {d.shape}, got {v.shape}")
     mu = positive("mu", mu)
+    _check_timing(Gu, update_first)
     Au, Bu, Cu, Du = ss_arrays(Gu)
-    return _transition_kernel(Au, Bu, Cu, Du, d, v, mu, bool(normalised), float(update_sign))
+    return _transition_kernel(Au, Bu, Cu, Du, d, v, mu, bool(normalised), float(update_sign),
+                              bool(update_first))
 
 
 _FLOQUET_PHASE = 0.3
@@ -526,14 +556,15 @@ def _floquet_tone(Gu, Gu_hat, f_hz, Ts, phase=_FLOQUET_PHASE):
     return ss_arrays(Gu), d, v, period
 
 
-def _floquet_rho(tone_setup, mu, normalised, update_sign):
+def _floquet_rho(tone_setup, mu, normalised, update_sign, update_first=False):
     (Au, Bu, Cu, Du), d, v, period = tone_setup
-    Phi = _transition_kernel(Au, Bu, Cu, Du, d, v, mu, bool(normalised), float(update_sign))
+    Phi = _transition_kernel(Au, Bu, Cu, Du, d, v, mu, bool(normalised), float(update_sign),
+                             bool(update_first))
     return float(np.max(np.abs(np.linalg.eigvals(Phi))) ** (1.0 / period))
 
 
 def floquet_radius(Gu, Gu_hat, f_hz, Ts, mu, *, normalised=False, update_sign=-1,
-                   phase=_FLOQUET_PHASE):
+                   update_first=False, phase=_FLOQUET_PHASE):
     """Per-sample spectral radius of the exact FXLMS loop for a tone at f_hz.
 
     Requires f_hz Ts rational with a period of at most 600 samples; the reference and
@@ -541,7 +572,9 @@ def floquet_radius(Gu, Gu_hat, f_hz, Ts, mu, *, normalised=False, update_sign=-1
     converges (exactly, for the noise-free tone), > 1 that it diverges.
     """
     mu = positive("mu", mu)
-    return _floquet_rho(_floquet_tone(Gu, Gu_hat, f_hz, Ts, phase), mu, normalised, update_sign)
+    _check_timing(Gu, update_first)
+    return _floquet_rho(_floquet_tone(Gu, Gu_hat, f_hz, Ts, phase), mu, normalised, update_sign,
+                        update_first)
 
 
 def model_for_ratio(Gu, P, f_hz, Ts):
@@ -562,7 +595,8 @@ def ratio_model(Gu, P, f_hz, Ts):
     return control.ss(control.tf(list(g), [1.0, 0.0], Ts))
 
 
-def exact_mu_limit(Gu, Gu_hat, f_hz, Ts, *, normalised=False, lo=1e-5, hi=1e3, iterations=50):
+def exact_mu_limit(Gu, Gu_hat, f_hz, Ts, *, normalised=False, update_first=False, lo=1e-5,
+                   hi=1e3, iterations=50):
     """Largest step size for which the exact (Floquet) radius at f_hz stays below 1.
 
     Bisection in log mu, assuming stability for small steps (returns 0.0 if even ``lo``
@@ -572,10 +606,11 @@ def exact_mu_limit(Gu, Gu_hat, f_hz, Ts, *, normalised=False, lo=1e-5, hi=1e3, i
     lo, hi = positive("lo", lo), positive("hi", hi)
     if hi <= lo:
         raise ValueError(f"hi must exceed lo, got lo={lo:g}, hi={hi:g}")
+    _check_timing(Gu, update_first)
     setup = _floquet_tone(Gu, Gu_hat, f_hz, Ts)
 
     def unstable(mu):
-        return _floquet_rho(setup, mu, normalised, -1) >= 1.0
+        return _floquet_rho(setup, mu, normalised, -1, update_first) >= 1.0
     if unstable(lo):
         return 0.0
     if not unstable(hi):
@@ -627,7 +662,7 @@ def classify(stats, growth_tol=1e-3, converged=0.1):
 
 
 def convergence_map(Gu, Gd, f_hz, Ts, phases_deg, mu_v2, *, magnitude=1.0, seeds=8,
-                    n=2000, start=200, normalised=False):
+                    n=2000, start=200, normalised=False, update_first=False):
     """Simulate FXLMS over a grid of angle P (deg) and mu V^2, several seeds each.
 
     Each seed draws the disturbance phase and the direction of the initial error
@@ -651,7 +686,7 @@ def convergence_map(Gu, Gd, f_hz, Ts, phases_deg, mu_v2, *, magnitude=1.0, seeds
         P = magnitude * np.exp(1j * np.radians(ang))
         g = model_for_ratio(Gu, P, f_hz, Ts)
         setup = _floquet_tone(Gu, ratio_model(Gu, P, f_hz, Ts), f_hz, Ts)
-        rho[i] = [_floquet_rho(setup, mu, normalised, -1) for mu in mu_sim]
+        rho[i] = [_floquet_rho(setup, mu, normalised, -1, update_first) for mu in mu_sim]
         for _ in range(seeds):
             d = tone(f_hz, Ts, n, phase=rng.uniform(0, 2 * np.pi))
             rows_d.append(d)
@@ -664,7 +699,8 @@ def convergence_map(Gu, Gd, f_hz, Ts, phases_deg, mu_v2, *, magnitude=1.0, seeds
         warnings.simplefilter("ignore", StepSizeWarning)
         res = simulate(Gu, Gd, np.array(rows_d), np.array(rows_v), np.tile(mu_sim, len(rows_d)),
                        w_init=np.repeat(rows_w0, mus.size, axis=0), w_true=W, start=start,
-                       normalised=normalised, keep=False, signal_index=index)
+                       normalised=normalised, update_first=update_first, keep=False,
+                       signal_index=index)
     stats = res["stats"].reshape(phases.size, seeds, mus.size, 4).transpose(0, 2, 1, 3)
     return {"cls": classify(stats), "stats": stats, "phases_deg": phases, "mu_v2": mus,
             "V": V, "rho": rho, "W": W}
