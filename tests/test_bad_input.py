@@ -154,7 +154,12 @@ CASES = [
     (fxlms.response, ([1.0], [1.0], 300.0, T2), {}, ValueError, "f_hz must lie in"),
     (fxlms.convergence_time_s, ([1.0, 0.5], T2, 1.5), {}, ValueError, "level must lie in \\(0, 1\\)"),
     (fxlms.growth_steps, ([1.0, NAN],), {}, ValueError, "eps_norm must contain only finite"),
+    (experiment.expected_autocorrelation, (experiment.MODE1, -1), {}, ValueError, "lags must be an integer >= 0"),
+    (experiment.mode_for_lambda_star, (1.5, experiment.MODE1, 0), {}, ValueError, "lam must lie in"),
+    (experiment.mode_for_lambda_star, (-0.4, experiment.MODE1, 0), {"bracket_hz": (8000.0, 7000.0)}, ValueError,
+     "bracket_hz must be increasing"),
     # report
+    (report.table, (("a", "b"), [(1.0, 2.0)]), {"formats": (".1f",)}, ValueError, "formats must give one entry per column"),
     (report.Comparison, ("x", "s", 1.0, 1.0, 0.1), {"expect": "perhaps"}, ValueError, "expect must be 'agree' or 'differ'"),
 ]
 
@@ -172,8 +177,10 @@ EXEMPT = {
     "experiment.tone_amplitudes": "takes a Scenario",
     "experiment.predicted_lambda_star": "takes a Scenario",
     "experiment.corrected_estimate_hz": "takes a Run returned by simulate",
-    "report.escape": "formats any text",
-    "report.markdown": "formats Comparison rows",
+    "report.cell": "formats any value as text",
+    "report.glue": "stores any value for the prose (its name is checked, tested in test_report)",
+    "report.comparison_table": "formats Comparison and Finding rows (tested in test_report)",
+    "experiment.lambda_star_parts": "takes a Scenario; mode_index checked in test_experiment",
     "report.assert_all": "checks Comparison rows (tested in test_report)",
     "report.record": "writes Comparison rows when the build asks (tested in test_report)",
     "plotting.use_book_style": "presentation only",

@@ -67,3 +67,44 @@ def test_parabolic_peak_finds_the_vertex_of_a_sampled_parabola():
     assert np.array_equal(position[3:], [7000.0, 8000.0])      # ends: the grid point itself
     single, inside = experiment.parabolic_peak(grid, y[1])
     assert inside and single == pytest.approx(7433.3, abs=1e-9)
+
+
+def test_expected_autocorrelation_matches_simulation():
+    """Noise-free: the steady-state tones alone; with noise: the mean of simulated runs."""
+    quiet = dataclasses.replace(experiment.MODE1, noise=experiment.NO_NOISE)
+    R_sim = est.autocorrelation(experiment.simulate(quiet, n=20000, seed=0).x, 2)
+    R = experiment.expected_autocorrelation(quiet, 2)
+    # a finite record keeps cross terms between tones of order 1/(n spacing): 1 %
+    assert np.allclose(R, R_sim, rtol=1e-2) and abs(R[1] / R[0] - R_sim[1] / R_sim[0]) < 1e-3
+    noisy = [est.autocorrelation(experiment.simulate(experiment.MODE2, n=20000, seed=s).x, 1)
+             for s in range(4)]
+    R_noisy = experiment.expected_autocorrelation(experiment.MODE2, 1)
+    lam_sim = np.mean([r[1] / r[0] for r in noisy])
+    assert abs(R_noisy[1] / R_noisy[0] - lam_sim) < 2e-3
+    assert abs(R_noisy[0] / np.mean([r[0] for r in noisy]) - 1) < 0.03
+    # the noise is what moves it: noise-free lambda* is far from the noisy one
+    assert abs(experiment.expected_autocorrelation(experiment.MODE2, 1, noise=False)[1]
+               / experiment.expected_autocorrelation(experiment.MODE2, 1, noise=False)[0] - lam_sim) > 0.01
+
+
+def test_lambda_star_parts_add_up_and_match_their_definitions():
+    parts = experiment.lambda_star_parts(experiment.MODE2, 1)
+    assert parts.mode_hz == experiment.MODE2.modes[1][0]
+    total = parts.weighting_hz + parts.feedback_hz + parts.noise_hz
+    assert abs(total - parts.total_hz) < 1e-9
+    lam_closed = experiment.predicted_lambda_star(experiment.MODE2)
+    assert abs(parts.closed_loop_hz - est.frequency_hz(lam_closed, experiment.MODE2.Ts)) < 1e-9
+    with pytest.raises(ValueError, match="mode_index must be in \\[0, 1\\]"):
+        experiment.lambda_star_parts(experiment.MODE2, 2)
+
+
+def test_mode_for_lambda_star_inverts_the_forward_model():
+    modes = ((7150.0, 0.02), experiment.MODE1.modes[1])
+    sc = dataclasses.replace(experiment.MODE1, modes=modes)
+    for noise in (False, True):
+        R = experiment.expected_autocorrelation(sc, 1, noise=noise)
+        f = experiment.mode_for_lambda_star(R[1] / R[0], experiment.MODE1, 0, damping=0.02, noise=noise)
+        assert abs(f - 7150.0) < 0.5
+    assert np.isnan(experiment.mode_for_lambda_star(0.99, experiment.MODE1, 0))
+    with pytest.raises(ValueError, match="lam must lie in"):
+        experiment.mode_for_lambda_star(1.5, experiment.MODE1, 0)
