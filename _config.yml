@@ -14,6 +14,7 @@ exclude_patterns:
   - benchmarks
   - README.md
   - book/_ext
+  - book/_static
 
 execute:
   execute_notebooks: force
@@ -60,3 +61,5 @@ sphinx:
     nb_execution_raise_on_error: true
     bibtex_reference_style: author_year
     html_show_copyright: true
+    html_static_path: ["book/_static"]
+    html_css_files: ["book.css"]

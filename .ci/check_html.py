@@ -1,8 +1,12 @@
-"""Open every page of the built book in headless Chromium and fail on broken pages.
+"""Open every page of the built book in headless Chromium and fail on what a reader would see.
 
-A page fails if it logs a JavaScript error, an image does not load, or a math element is
-left unrendered by MathJax (or rendered as an error).  Screenshots of the intro and one
-chapter are written to _build/screenshots/.  Run by `make check-html` after `make book`.
+A page fails if it logs a JavaScript error, an image does not load, a math element is
+left unrendered by MathJax (or rendered as an error), an output shows raw Markdown table
+text (``| a | b |``) or a stray repr (``True``, ``None``, ``<Figure ...>``), an output area
+is empty, an output image has no numbered caption, a solution shows no executed output,
+or a code block, output, table or equation is wider than its column.  A full-page
+screenshot of every page is written to _build/screenshots/.  Run by `make check-html`
+after `make book`.
 """
 
 import functools
@@ -19,7 +23,6 @@ from selenium.webdriver.support.ui import WebDriverWait
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 HTML = ROOT / "_build" / "html"
 SHOTS = ROOT / "_build" / "screenshots"
-SCREENSHOT_PAGES = ("book/intro.html", "book/servo_loop.html")
 
 PAGE_STATE = """
 const imgs = Array.from(document.images);
@@ -27,7 +30,26 @@ const bad_imgs = imgs.filter(i => !(i.complete && i.naturalWidth > 0)).map(i => 
 const maths = Array.from(document.querySelectorAll('.math'));
 const unrendered = maths.filter(m => !m.querySelector('mjx-container')).length;
 const errors = document.querySelectorAll('mjx-merror, .MathJax_Error').length;
-return {images: imgs.length, bad_imgs: bad_imgs, maths: maths.length, unrendered: unrendered, math_errors: errors};
+const outputs = Array.from(document.querySelectorAll('.cell_output'));
+const text = e => (e.innerText || '').trim();
+const raw_tables = outputs.filter(o => /^\s*\|.*\|\s*$/m.test(text(o))).length;
+const stray = outputs.filter(o => /^(True|False|None|<Figure size[^>]*>|<matplotlib[^>]*>|\[<matplotlib[^\]]*\])$/m
+                                  .test(text(o))).length;
+const empty = outputs.filter(o => !text(o) && !o.querySelector('img, svg, table, mjx-container')).length;
+const out_imgs = Array.from(document.querySelectorAll('.cell_output img, figure img'));
+const uncaptioned = out_imgs.filter(i => { const f = i.closest('figure');
+  return !(f && f.querySelector('figcaption .caption-number')); }).length;
+const solutions = Array.from(document.querySelectorAll('.solution'));
+const empty_solutions = solutions.filter(s => !s.querySelector('.cell_output')).length;
+const wide = [];
+for (const e of document.querySelectorAll('article pre, article .cell_output, article table, article div.math, article mjx-container[display="true"]')) {
+  if (e.scrollWidth > e.clientWidth + 2 || e.getBoundingClientRect().right > document.querySelector('article').getBoundingClientRect().right + 2)
+    wide.push((e.tagName + ' ' + text(e).slice(0, 50)).replace(/\s+/g, ' '));
+}
+return {images: imgs.length, bad_imgs: bad_imgs, maths: maths.length, unrendered: unrendered, math_errors: errors,
+        raw_tables: raw_tables, stray: stray, empty: empty, figures: out_imgs.length, uncaptioned: uncaptioned,
+        solutions: solutions.length, empty_solutions: empty_solutions, wide: wide,
+        height: document.documentElement.scrollHeight};
 """
 
 
@@ -62,6 +84,16 @@ def mathjax_done(drv):
         "return window.__mj;")
 
 
+def screenshot(drv, path, height):
+    """Full-page PNG: the DevTools capture beyond the viewport, at the page's own height."""
+    import base64
+    width = drv.execute_script("return document.documentElement.scrollWidth")
+    shot = drv.execute_cdp_cmd("Page.captureScreenshot", {
+        "format": "png", "captureBeyondViewport": True,
+        "clip": {"x": 0, "y": 0, "width": width, "height": min(height, 30000), "scale": 1}})
+    path.write_bytes(base64.b64decode(shot["data"]))
+
+
 def main():
     if not (HTML / "index.html").exists():
         sys.exit("no _build/html/index.html: run `make book` first")
@@ -72,6 +104,7 @@ def main():
     SHOTS.mkdir(parents=True, exist_ok=True)
     drv = driver()
     failures = []
+    totals = {k: 0 for k in ("figures", "uncaptioned", "solutions", "empty_solutions", "raw_tables", "stray")}
     try:
         for page in pages:
             drv.get(base + page)
@@ -88,16 +121,28 @@ def main():
                 problems.append(f"images not loaded: {state['bad_imgs']}")
             if state["unrendered"] or state["math_errors"]:
                 problems.append(f"math: {state['unrendered']} of {state['maths']} unrendered, {state['math_errors']} errors")
-            print(f"{'FAIL' if problems else 'ok  '} {page}: {state['images']} images, {state['maths']} math elements")
+            for key, what in (("raw_tables", "outputs with raw Markdown table text"),
+                              ("stray", "outputs showing a stray repr (True/None/<Figure>)"),
+                              ("empty", "empty output areas"),
+                              ("uncaptioned", "output images without a numbered caption"),
+                              ("empty_solutions", "solutions without executed output")):
+                if state[key]:
+                    problems.append(f"{state[key]} {what}")
+            if state["wide"]:
+                problems.append(f"{len(state['wide'])} elements wider than their column, e.g. {state['wide'][:3]}")
+            for key in totals:
+                totals[key] += state[key]
+            print(f"{'FAIL' if problems else 'ok  '} {page}: {state['figures']} figures, {state['solutions']} solutions, "
+                  f"{state['maths']} math elements")
             for p in problems:
                 print(f"     {p}")
             if problems:
                 failures.append(page)
-            if page in SCREENSHOT_PAGES:
-                drv.save_screenshot(str(SHOTS / (pathlib.Path(page).stem + ".png")))
+            screenshot(drv, SHOTS / (page.replace("/", "_")[:-5] + ".png"), state["height"])
     finally:
         drv.quit()
         server.shutdown()
+    print("totals: " + ", ".join(f"{k} {v}" for k, v in totals.items()))
     print(f"{len(pages) - len(failures)} passed, {len(failures)} failed")
     sys.exit(1 if failures else 0)
 

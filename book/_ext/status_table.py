@@ -13,6 +13,7 @@ import html
 import json
 import os
 import pathlib
+import re
 import shutil
 
 from docutils import nodes
@@ -57,36 +58,115 @@ def _chapters(app):
     return [d for d in order if d in notebooks] + sorted(notebooks - set(order))
 
 
+_ITEM_PATTERNS = (            # (kind, regex): the first paper item a row's source names
+    ("eq.", re.compile(r"\((\d+[a-z]?)\)")),
+    ("Fig.", re.compile(r"Figs?\.\s*(\d+)")),
+    ("Table", re.compile(r"Table\s*(\d+)")),
+    ("Theorem", re.compile(r"Theorem\s*(\d+)")),
+    ("section", re.compile(r"[Ss]ection\s*([\dIVX.]+)")),
+)
+_KIND_ORDER = {"eq.": 0, "Fig.": 1, "Table": 2, "Theorem": 3, "section": 4}
+
+
+def paper_item(source):
+    """(sort key, label) of the paper item a row's source names: 'eqs. (12b), (64)' is
+    eq. (12); an equation number wins over a figure, a figure over a section."""
+    hits = []
+    for kind, pattern in _ITEM_PATTERNS:
+        m = pattern.search(source)
+        if m:
+            hits.append((m.start(), kind, m.group(1)))
+    if not hits:
+        return (9, 0, source), source
+    # an explicit equation, figure or table beats the word "section" in the same source
+    _, kind, number = min(hits, key=lambda h: (_KIND_ORDER[h[1]], h[0]))
+    label = f"eq. ({number})" if kind == "eq." else f"{kind} {number}"
+    digits = re.match(r"\d+", number)
+    key_number = int(digits.group(0)) if digits else 0
+    return (_KIND_ORDER[kind], key_number, number), label
+
+
+_PARTS = {}
+
+
+def _collect_parts(app, env):
+    """Remember which toc part (caption) each chapter is in, from _toc.yml."""
+    import yaml
+    toc = yaml.safe_load((pathlib.Path(app.srcdir) / "_toc.yml").read_text())
+    for part in toc.get("parts", []):
+        for chapter in part.get("chapters", []):
+            _PARTS[chapter["file"]] = part.get("caption", "")
+
+
+def _verdict_counts(rows):
+    agree = sum(r["verdict"] == "agrees" for r in rows)
+    differ = sum(r["verdict"] == "differs (explained)" for r in rows)
+    return agree, differ, len(rows) - agree - differ
+
+
+def _status(agree, differ, failed):
+    if failed:
+        return "FAILS"
+    if differ and agree:
+        return "reproduced; some printed values differ, cause shown"
+    return "differs, cause shown" if differ else "reproduced"
+
+
+def _cell(text):
+    return f"<td>{html.escape(str(text))}</td>"
+
+
 def _table(app, fromdoc):
     folder = _status_dir(app)
-    rows_html = []
+    by_paper, findings, all_rows = {}, [], []
     for doc in _chapters(app):
-        name = doc.split("/")[-1]
-        path = folder / f"{name}.json"
+        path = folder / f"{doc.split('/')[-1]}.json"
         if not path.exists():
             logger.warning(f"reproduction status: chapter {doc} recorded no comparisons")
             continue
-        rows = json.loads(path.read_text())
-        title = app.env.titles[doc].astext() if doc in app.env.titles else name
-        link = app.builder.get_relative_uri(fromdoc, doc)
-        by_source = {}
-        for r in rows:
-            by_source.setdefault(r["source"], []).append(r)
+        title = app.env.titles[doc].astext() if doc in app.env.titles else doc
+        link = f"<a href=\"{app.builder.get_relative_uri(fromdoc, doc)}\">{html.escape(title)}</a>"
+        part = _PARTS.get(doc, "")
+        paper = ("Kang & Kim: adaptive notch" if "Part I:" in part else
+                 "Kang: FXLMS compensation" if "Part II:" in part else "beyond the papers")
+        for r in json.loads(path.read_text()):
             if not r["ok"]:
                 logger.warning(f"reproduction status: {doc}: '{r['quantity']}' {r['verdict']}")
-        for source, group in by_source.items():
-            agree = sum(r["verdict"] == "agrees" for r in group)
-            differ = sum(r["verdict"] == "differs (explained)" for r in group)
-            failed = len(group) - agree - differ
-            status = "reproduced" if not differ and not failed else (
-                "FAILS" if failed else ("differs, cause shown" if not agree else "reproduced; some values differ, cause shown"))
-            quantities = "; ".join(html.escape(r["quantity"]) for r in group)
-            rows_html.append(
-                f"<tr><td><a href=\"{link}\">{html.escape(title)}</a></td><td>{html.escape(source)}</td>"
-                f"<td>{quantities}</td><td>{agree}</td><td>{differ}</td><td>{failed}</td><td>{status}</td></tr>")
-    head = ("<table class=\"table\"><thead><tr><th>chapter</th><th>paper item</th><th>checked quantities</th>"
-            "<th>agree</th><th>differ, explained</th><th>fail</th><th>status</th></tr></thead><tbody>")
-    return head + "".join(rows_html) + "</tbody></table>"
+            if r.get("kind") == "finding":
+                findings.append((link, r))
+                continue
+            all_rows.append(r)
+            key, label = paper_item(r["source"])
+            by_paper.setdefault(paper, {}).setdefault((key, label), {}).setdefault(doc, (link, []))[1].append(r)
+    agree, differ, failed = _verdict_counts(all_rows)
+    f_ok = sum(r["ok"] for _, r in findings)
+    out = [f"<p class=\"status-summary\"><strong>{len(all_rows)} printed values checked</strong>: "
+           f"{agree} reproduced, {differ} differ with the cause shown, {failed} failing. "
+           f"<strong>{len(findings)} findings of this book</strong>: {f_ok} hold, "
+           f"{len(findings) - f_ok} outside their asserted range.</p>"]
+    head = ("<table class=\"table book-table\"><thead><tr><th>paper item</th><th>chapter</th>"
+            "<th>checked quantities</th><th>reproduced</th><th>differ, explained</th><th>fail</th>"
+            "<th>status</th></tr></thead><tbody>")
+    for paper, items in by_paper.items():
+        out.append(f"<h3>{html.escape(paper)}</h3>" + head)
+        for (key, label), docs in sorted(items.items()):
+            for doc, (link, rows) in docs.items():
+                a, d, f = _verdict_counts(rows)
+                quantities = "; ".join(r["quantity"] for r in rows)
+                out.append("<tr>" + _cell(label) + f"<td>{link}</td>" + _cell(quantities)
+                           + "".join(f"<td class=\"num\">{n}</td>" for n in (a, d, f))
+                           + _cell(_status(a, d, f)) + "</tr>")
+        out.append("</tbody></table>")
+    if findings:
+        out.append("<h3>Findings of this book (Part III and beyond the print)</h3>"
+                   "<table class=\"table book-table\"><thead><tr><th>finding</th><th>chapter</th>"
+                   "<th>value</th><th>asserted range</th><th>verdict</th></tr></thead><tbody>")
+        for link, r in findings:
+            value = f"{r['ours']:.4g} {r['unit']}".strip()
+            out.append("<tr>" + _cell(r["quantity"]) + f"<td>{link}</td>" + _cell(value)
+                       + _cell(r["range"]) + _cell(r["verdict"]) + "</tr>")
+        out.append("</tbody></table>")
+    return "".join(out)
 
 
 def _resolve(app, doctree, docname):
@@ -98,5 +178,6 @@ def setup(app):
     app.add_node(status_placeholder)
     app.add_directive("reproduction-status", ReproductionStatus)
     app.connect("builder-inited", _start)
+    app.connect("env-before-read-docs", lambda app, env, docnames: _collect_parts(app, env))
     app.connect("doctree-resolved", _resolve)
     return {"parallel_read_safe": False, "parallel_write_safe": True}
