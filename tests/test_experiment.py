@@ -108,3 +108,15 @@ def test_mode_for_lambda_star_inverts_the_forward_model():
     assert np.isnan(experiment.mode_for_lambda_star(0.99, experiment.MODE1, 0))
     with pytest.raises(ValueError, match="lam must lie in"):
         experiment.mode_for_lambda_star(1.5, experiment.MODE1, 0)
+
+
+def test_open_loop_simulation_matches_the_open_loop_tone_weighting():
+    # lambda* of the plant-only run equals (21) with weights abs(P) abs(H_BPF), for both
+    # modes; without removing the rigid body's drift it would be hundreds of Hz off.
+    for i, sc in enumerate((experiment.MODE1, experiment.MODE2)):
+        run = experiment.simulate_open_loop(sc)
+        f_sim = est.frequency_hz(est.lambda_star(run.x), TS)
+        assert abs(f_sim - experiment.lambda_star_parts(sc, i).open_loop_hz) < 1.0
+        assert abs(np.mean(run.x)) < 1e-3 * np.std(run.x)
+    run = experiment.simulate_open_loop(experiment.MODE1, n=3000, settle=0)
+    assert run.x.size == 3000 and run.settle == 0

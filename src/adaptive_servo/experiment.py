@@ -394,3 +394,22 @@ def mode_for_lambda_star(lam, scenario, mode_index, *, damping=None, noise=True,
         return float("nan")
     i = sign_change[0]
     return float(brentq(gap, grid[i], grid[i + 1], xtol=0.01))
+
+
+def simulate_open_loop(scenario, n=20000, settle=2000, amplitude=1.0):
+    """The experiment with the feedback loop cut: PES = -P ext, noise-free, eq. (11).
+
+    The ablation of the loop's part of the bias of (21): the scenario's tones drive the
+    plant alone (no controller, no noise; ``scenario.noise`` is ignored).  The rigid
+    body 1/s^2 started at rest drifts (a constant velocity from the tones' first
+    half-cycle), which a steady-state tone model (11) does not contain; the least-squares
+    line of the PES is removed before the band-pass filter.  Returns a :class:`Run`.
+    """
+    n = int(positive("n", n))
+    settle = int(in_range("settle", settle, 0, n - 3))
+    ext = estimator.excitation(scenario.tones_hz, scenario.Ts, n, amplitude)
+    pes = -lti.simulate(hdd.plant(scenario.modes, Ts=scenario.Ts), ext) * PES_COUNTS_PER_UNIT
+    k = np.arange(n)
+    pes = pes - np.polyval(np.polyfit(k, pes, 1), k)
+    b, a = scenario.bpf
+    return Run(ext, pes, signal.lfilter(b, a, pes), settle)
