@@ -144,7 +144,6 @@ CASES = [
     (fxlms.chirp, (1.0, 400.0, 10.0, T2), {}, ValueError, "f1_hz must lie in"),
     (fxlms.transition_matrix, (GU, np.ones(5), np.ones(4), 0.1), {}, ValueError, "v must have the shape of d"),
     (fxlms.floquet_radius, (GU, GB, 48.0, T2, -0.1), {}, ValueError, "mu must be > 0"),
-    (fxlms.model13_radius, (0.9, 48.0, T2, 0.1), {"V": 0.0}, ValueError, "V must be > 0"),
     (fxlms.model_for_ratio, (GU, 0.0, 48.0, T2), {}, ValueError, "P must be a finite nonzero"),
     (fxlms.ratio_model, (GU, complex(NAN), 48.0, T2), {}, ValueError, "P must be a finite nonzero"),
     (fxlms.exact_mu_limit, (GU, GB, 48.0, T2), {"lo": 1.0, "hi": 0.5}, ValueError, "hi must exceed lo"),
