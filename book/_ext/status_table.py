@@ -1,4 +1,8 @@
-"""The intro's reproduction-status table, generated from what the chapters asserted.
+"""The intro's reproduction-status tables, generated from what the chapters asserted.
+
+One table per paper, one row per paper item (equation, figure, table) under the chapter
+that checks it (linked once), the counts of reproduced / differing / failing rows on top;
+the book's own findings (``report.Finding`` rows) in a table of their own.
 
 Each chapter ends with `report.assert_all(rows, chapter=...)`, which records its
 "paper versus this book" rows when the environment variable
@@ -137,33 +141,39 @@ def _table(app, fromdoc):
                 continue
             all_rows.append(r)
             key, label = paper_item(r["source"])
-            by_paper.setdefault(paper, {}).setdefault((key, label), {}).setdefault(doc, (link, []))[1].append(r)
+            chapters = by_paper.setdefault(paper, {})
+            chapters.setdefault(doc, (link, {}))[1].setdefault((key, label), []).append(r)
     agree, differ, failed = _verdict_counts(all_rows)
     f_ok = sum(r["ok"] for _, r in findings)
     out = [f"<p class=\"status-summary\"><strong>{len(all_rows)} printed values checked</strong>: "
            f"{agree} reproduced, {differ} differ with the cause shown, {failed} failing. "
            f"<strong>{len(findings)} findings of this book</strong>: {f_ok} hold, "
            f"{len(findings) - f_ok} outside their asserted range.</p>"]
-    head = ("<table class=\"table book-table\"><thead><tr><th>paper item</th><th>chapter</th>"
+    head = ("<table class=\"table book-table\"><thead><tr><th>paper item</th>"
             "<th>checked quantities</th><th>reproduced</th><th>differ, explained</th><th>fail</th>"
             "<th>status</th></tr></thead><tbody>")
-    for paper, items in by_paper.items():
+    for paper, chapters in by_paper.items():
         out.append(f"<h3>{html.escape(paper)}</h3>" + head)
-        for (key, label), docs in sorted(items.items()):
-            for doc, (link, rows) in docs.items():
+        for doc, (link, items) in chapters.items():      # chapters in toc order, linked once
+            out.append(f"<tr class=\"status-chapter\"><th colspan=\"6\">{link}</th></tr>")
+            for (key, label), rows in sorted(items.items()):
                 a, d, f = _verdict_counts(rows)
                 quantities = "; ".join(r["quantity"] for r in rows)
-                out.append("<tr>" + _cell(label) + f"<td>{link}</td>" + _cell(quantities)
+                out.append("<tr>" + _cell(label) + _cell(quantities)
                            + "".join(f"<td class=\"num\">{n}</td>" for n in (a, d, f))
                            + _cell(_status(a, d, f)) + "</tr>")
         out.append("</tbody></table>")
     if findings:
         out.append("<h3>Findings of this book (Part III and beyond the print)</h3>"
-                   "<table class=\"table book-table\"><thead><tr><th>finding</th><th>chapter</th>"
+                   "<table class=\"table book-table\"><thead><tr><th>finding</th>"
                    "<th>value</th><th>asserted range</th><th>verdict</th></tr></thead><tbody>")
+        last = None
         for link, r in findings:
+            if link != last:
+                out.append(f"<tr class=\"status-chapter\"><th colspan=\"4\">{link}</th></tr>")
+                last = link
             value = f"{r['ours']:.4g} {r['unit']}".strip()
-            out.append("<tr>" + _cell(r["quantity"]) + f"<td>{link}</td>" + _cell(value)
+            out.append("<tr>" + _cell(r["quantity"]) + f"<td class=\"num\">{html.escape(value)}</td>"
                        + _cell(r["range"]) + _cell(r["verdict"]) + "</tr>")
         out.append("</tbody></table>")
     return "".join(out)
