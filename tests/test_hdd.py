@@ -240,3 +240,60 @@ def test_compiled_simulation_rejects_continuous_and_mimo_systems():
         lti.simulate(control.ss(control.tf([1.0], [1.0, 1.0])), np.ones(5))
     with pytest.raises(ValueError, match="sys must be SISO"):
         lti.simulate(control.ss(np.eye(2) * 0.5, np.eye(2), np.eye(2), np.zeros((2, 2)), TS), np.ones(5))
+
+
+# --- blended estimator, perturbed plant, fit, sub-resonant gain ---------------------------
+
+def test_blended_eq2_spans_derived_and_printed():
+    derived = hdd.delay_matrices(hdd.rigid_body_with_bias(), TS, TD)
+    printed = hdd.printed_eq2()
+    for ours, ref in zip(hdd.blended_eq2(1.0), derived):
+        assert np.array_equal(ours, ref)
+    for ours, ref in zip(hdd.blended_eq2(2.0), printed):
+        assert rel_err(ours, ref) < 1e-14
+    L_tuple = control.series(hdd.controller(estimator_model=hdd.blended_eq2(2.0)),
+                             hdd.plant())
+    L_name = control.series(hdd.controller(estimator_model="printed"), hdd.plant())
+    f = np.array([300.0, 1200.0, 5000.0])
+    assert rel_err(hdd.frequency_response(L_tuple, f),
+                   hdd.frequency_response(L_name, f)) < 1e-10
+
+
+def test_controller_rejects_badly_shaped_matrices():
+    Phi, G0, G1 = hdd.blended_eq2(1.0)
+    with pytest.raises(ValueError, match="Gamma1 must have shape"):
+        hdd.controller(estimator_model=(Phi, G0, G1.ravel()[:2].reshape(2, 1)))
+
+
+def test_perturbed_loop_nominal_equals_open_loop_and_delay_only_moves_phase():
+    f = np.array([200.0, 1200.0, 7000.0])
+    nominal = hdd.frequency_response(hdd.perturbed_loop(), f)
+    assert rel_err(nominal, hdd.frequency_response(hdd.open_loop(), f)) < 1e-10
+    # an extra input delay d multiplies the continuous plant by exp(-j w d); sampled,
+    # that holds up to aliasing, which is small well below Nyquist
+    delayed = hdd.frequency_response(hdd.perturbed_loop(extra_delay=5e-6), f[:2])
+    pure = nominal[:2] * np.exp(-2j * np.pi * f[:2] * 5e-6)
+    assert np.allclose(delayed, pure, rtol=5e-5)
+    assert not np.allclose(delayed, nominal[:2], rtol=1e-3)
+    doubled = hdd.frequency_response(hdd.perturbed_loop(gain=2.0), f)
+    assert np.allclose(doubled, 2 * nominal, rtol=1e-9)
+
+
+def test_fit_gain_and_delay_lands_on_its_targets():
+    k, d = hdd.fit_gain_and_delay(1250.0, 34.0)
+    L = hdd.perturbed_loop(k, d)
+    assert hdd.crossover_hz(L) == pytest.approx(1250.0, abs=1e-6)
+    assert hdd.phase_margin_deg(L) == pytest.approx(34.0, abs=1e-6)
+    assert 1.0 < k < 1.05 and 0 < d < 1e-5
+
+
+def test_subresonant_gain_is_the_modes_magnitude():
+    modes = ((7400.0, 0.03), (10050.0, 0.03))
+    f = 1210.0
+    expected = np.prod([1 / abs(1 - (f / fi) ** 2 + 2j * xi * f / fi) for fi, xi in modes])
+    assert hdd.subresonant_gain(f, modes) == pytest.approx(expected, rel=1e-12)
+    assert hdd.subresonant_gain(f, ()) == 1.0
+    # the modal loop's gain at f is the rigid loop's times this factor
+    ratio = (abs(hdd.frequency_response(hdd.open_loop(modes), f))
+             / abs(hdd.frequency_response(hdd.open_loop(()), f)))
+    assert ratio == pytest.approx(expected, rel=2e-3)

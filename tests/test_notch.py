@@ -91,3 +91,36 @@ def test_prewarped_omega_is_tan_of_half_the_digital_frequency():
     assert notch.prewarped_omega(7400.0, TS) == pytest.approx(np.tan(np.pi * 7400.0 * TS), rel=1e-15)
     with pytest.raises(ValueError, match="f_hz must lie in"):
         notch.prewarped_omega(0.0, TS)
+
+
+@pytest.mark.parametrize("depth_db, xi, level_db",
+                         [(-20.0, 0.3, -3.0), (-40.0, 0.05, -3.0), (-20.0, 0.6, -10.0),
+                          (-10.0, 0.3, -3.0)])
+def test_band_edges_have_the_level_gain(depth_db, xi, level_db):
+    lo, hi = notch.band_edges_hz(7400.0, TS, depth_db, xi, level_db)
+    b, a = notch.design(7400.0, TS, depth_db, xi)
+    g = 20 * np.log10(np.abs(notch.response(b, a, [lo, hi], TS)))
+    assert g == pytest.approx([level_db, level_db], abs=1e-9)
+    assert lo < 7400.0 < hi
+    assert hi - lo == pytest.approx(notch.width_hz(b, a, TS, level_db), abs=2 * 0.5 / TS / 20000)  # grid: one step per edge
+
+
+def test_width_factor_sqrt_one_minus_two_a_squared_in_prewarped_frequency():
+    """At half power the edges satisfy Omega_hi - Omega_lo = 2 xi Omega_c sqrt(1 - 2 a^2)."""
+    for depth_db in (-10.0, -40.0):
+        lo, hi = notch.band_edges_hz(7400.0, TS, depth_db, 0.3, 10 * np.log10(0.5))
+        a = 10 ** (depth_db / 20)
+        span = np.tan(np.pi * hi * TS) - np.tan(np.pi * lo * TS)
+        omega = notch.prewarped_omega(7400.0, TS)
+        assert span == pytest.approx(2 * 0.3 * omega * np.sqrt(1 - 2 * a * a), rel=1e-12)
+
+
+def test_xi_to_cover_is_the_smallest_damping_that_covers_the_band():
+    xi = notch.xi_to_cover(7400.0, TS, -20.0, 7000.0, 8000.0)
+    b, a = notch.design(7400.0, TS, -20.0, xi)
+    g = 20 * np.log10(np.abs(notch.response(b, a, [7000.0, 8000.0], TS)))
+    assert g.max() == pytest.approx(-10.0, abs=1e-9) and g.min() < -10.0
+    b, a = notch.design(7400.0, TS, -20.0, 0.99 * xi)
+    assert 20 * np.log10(np.abs(notch.response(b, a, 8000.0, TS))) > -10.0
+    with pytest.raises(ValueError, match="need f_lo_hz < f_hz < f_hi_hz"):
+        notch.xi_to_cover(7400.0, TS, -20.0, 7500.0, 8000.0)

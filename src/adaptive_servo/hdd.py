@@ -146,6 +146,36 @@ def printed_eq2(Ka=paper.KA, Ts=paper.TS, Td=paper.TD):
     return Phi, Gamma0, Gamma1
 
 
+def blended_eq2(c, Ka=paper.KA, Ts=paper.TS, Td=paper.TD):
+    """(Phi, Gamma0, Gamma1) of eq. (2) with the position entry of Gamma1 scaled by c.
+
+    ``c = 1`` gives the derived matrices (:func:`delay_matrices` of the rigid body with
+    bias), ``c = 2`` the matrices as printed (:func:`printed_eq2`), whose Gamma1
+    position entry is twice the derived one; 0 <= c <= 4.
+    """
+    c = in_range("c", c, 0.0, 4.0)
+    Phi, Gamma0, Gamma1 = delay_matrices(rigid_body_with_bias(Ka), Ts, Td)
+    Gamma1 = Gamma1.copy()
+    Gamma1[0, 0] *= c
+    return Phi, Gamma0, Gamma1
+
+
+def _estimator_matrices(model):
+    try:
+        Phi, Gamma0, Gamma1 = model
+    except (TypeError, ValueError):
+        raise ValueError("estimator_model must be 'derived' or 'printed' (or a (Phi, "
+                         f"Gamma0, Gamma1) triple), got {model!r}") from None
+    out = []
+    for name, m, shape in (("Phi", Phi, (3, 3)), ("Gamma0", Gamma0, (3, 1)),
+                           ("Gamma1", Gamma1, (3, 1))):
+        m = finite_array(f"estimator_model {name}", m, ndim=2)
+        if m.shape != shape:
+            raise ValueError(f"estimator_model {name} must have shape {shape}, got {m.shape}")
+        out.append(m)
+    return out
+
+
 def plant(modes=DEFAULT_MODES, Ka=paper.KA, Ts=paper.TS, Td=paper.TD):
     """Sampled actuator P(z): model (5) through ZOH with computation delay Td, eq. (2)."""
     Ts = positive("Ts", Ts)
@@ -168,7 +198,9 @@ def controller(estimator_gains=paper.ESTIMATOR_GAINS, feedback_gains=paper.FEEDB
 
     Controller state (xbar_k, u_{k-1}).  Returns a ``control.StateSpace`` (dt=Ts)
     with u = C(z) PES.  ``estimator_model="printed"`` builds the estimator from the
-    matrices as printed in (2) (see :func:`printed_eq2`) instead of the derived ones.
+    matrices as printed in (2) (see :func:`printed_eq2`) instead of the derived ones;
+    a triple ``(Phi, Gamma0, Gamma1)`` of shapes (3, 3), (3, 1), (3, 1) uses those
+    (for example :func:`blended_eq2`).
     """
     gains_l = np.array([finite(f"estimator_gains[{i}]", g)
                         for i, g in enumerate(estimator_gains)], float)
@@ -176,12 +208,15 @@ def controller(estimator_gains=paper.ESTIMATOR_GAINS, feedback_gains=paper.FEEDB
         raise ValueError(f"estimator_gains must hold 3 values (l1, l2, l3), "
                          f"got {len(gains_l)}")
     kx, kv = (finite(f"feedback_gains[{i}]", g) for i, g in enumerate(feedback_gains))
-    if estimator_model == "derived":
+    if isinstance(estimator_model, str) and estimator_model == "derived":
         Phi, Gamma0, Gamma1 = delay_matrices(rigid_body_with_bias(Ka), Ts, Td)
-    elif estimator_model == "printed":
+    elif isinstance(estimator_model, str) and estimator_model == "printed":
         Phi, Gamma0, Gamma1 = printed_eq2(Ka, Ts, Td)
+    elif not isinstance(estimator_model, str):
+        Phi, Gamma0, Gamma1 = _estimator_matrices(estimator_model)
     else:
-        raise ValueError(f"estimator_model must be 'derived' or 'printed', got {estimator_model!r}")
+        raise ValueError(f"estimator_model must be 'derived' or 'printed' (or a (Phi, "
+                         f"Gamma0, Gamma1) triple), got {estimator_model!r}")
     H = np.array([[1.0, 0.0, 0.0]])
     K = np.array([[kx, kv, 1.0]])
     Lg = gains_l.reshape(3, 1)
@@ -250,6 +285,64 @@ def open_loop(modes=DEFAULT_MODES, notches=(), *, Ka=paper.KA, Ts=paper.TS, Td=p
     for b, a in notches:
         loop = control.series(loop, _notch_system(b, a, Ts))
     return control.series(loop, P)
+
+
+def perturbed_loop(gain=1.0, extra_delay=0.0, modes=DEFAULT_MODES, ctrl=None, notches=()):
+    """Loop gain with a plant that differs from the controller's model.
+
+    The plant is model (5) with gain ``Ka * gain`` and input delay ``Td + extra_delay``
+    (0 <= Td + extra_delay < Ts), sampled by (2); the controller is ``ctrl`` (default:
+    :func:`controller` built for the nominal Ka and Td), so the estimator does not know
+    about the change.  ``extra_delay = -Td`` removes the computation delay from the
+    plant only.  Returns L = C N P (dt = Ts).
+    """
+    gain = positive("gain", gain)
+    extra_delay = finite("extra_delay", extra_delay)
+    Td = in_range("Td + extra_delay", paper.TD + extra_delay, 0.0, paper.TS, high_open=True)
+    loop = controller() if ctrl is None else ctrl
+    for b, a in notches:
+        loop = control.series(loop, _notch_system(b, a, paper.TS))
+    return control.series(loop, plant(modes, paper.KA * gain, paper.TS, Td))
+
+
+def fit_gain_and_delay(target_crossover_hz, target_pm_deg, modes=DEFAULT_MODES,
+                       gain_range=(0.5, 2.0), delay_range=(0.0, 15e-6), iterations=20):
+    """(gain, extra_delay) of :func:`perturbed_loop` that reproduce a measured loop.
+
+    The plant-gain factor mostly sets the crossover and the extra delay the phase
+    margin (a delay inside the sampling interval changes abs(L) near crossover only by
+    aliasing, about 1e-6 relative), so the two are solved alternately by Brent's method
+    in the given brackets until both targets hold to 1e-9.
+    """
+    target_crossover_hz = positive("target_crossover_hz", target_crossover_hz)
+    target_pm_deg = finite("target_pm_deg", target_pm_deg)
+    g_lo, g_hi = (positive(f"gain_range[{i}]", g) for i, g in enumerate(gain_range))
+    d_lo, d_hi = (finite(f"delay_range[{i}]", d) for i, d in enumerate(delay_range))
+    gain, delay = 1.0, 0.0
+    for _ in range(int(positive("iterations", iterations))):
+        gain = brentq(lambda k: crossover_hz(perturbed_loop(k, delay, modes))
+                      - target_crossover_hz, g_lo, g_hi, xtol=1e-14)
+        delay = brentq(lambda d: phase_margin_deg(perturbed_loop(gain, d, modes))
+                       - target_pm_deg, d_lo, d_hi, xtol=1e-16)
+        if abs(crossover_hz(perturbed_loop(gain, delay, modes)) - target_crossover_hz) \
+                < 1e-9 * target_crossover_hz:
+            return gain, delay
+    raise ValueError(f"fit_gain_and_delay did not converge in {iterations} iterations")
+
+
+def subresonant_gain(f_hz, modes=DEFAULT_MODES):
+    """Gain of the modes of (5) at f_hz relative to the rigid body, prod_i abs(H_i).
+
+    H_i = w_i^2/(w_i^2 - w^2 + 2 j xi_i w_i w): below the modes each factor exceeds
+    one (about 1/(1 - (f/f_i)^2)), which raises the loop gain near crossover.
+    """
+    f_hz = positive("f_hz", f_hz)
+    w = 2 * np.pi * f_hz
+    g = 1.0
+    for fi, xi in _check_modes(modes):
+        wi = 2 * np.pi * fi
+        g *= abs(wi * wi / (wi * wi - w * w + 2j * xi * wi * w))
+    return float(g)
 
 
 def excitation_to_pes(modes=DEFAULT_MODES, notches=(), *, Ka=paper.KA, Ts=paper.TS,

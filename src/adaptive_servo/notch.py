@@ -107,3 +107,48 @@ def width_hz(b, a, Ts, level_db=-3.0, n=20001):
         return 0.0
     idx = np.nonzero(below)[0]
     return float(f[idx[-1]] - f[idx[0]])
+
+
+def _level_ratio(depth, level_db):
+    """r = sqrt((L^2 - a^2)/(1 - L^2)) of the band edges at gain L = 10^(level_db/20)."""
+    level = 10.0 ** (in_range("level_db", level_db, 20 * np.log10(depth), 0.0,
+                              low_open=True, high_open=True) / 20.0)
+    return np.sqrt((level**2 - depth**2) / (1 - level**2))
+
+
+def band_edges_hz(f_hz, Ts, depth_db, xi, level_db=-3.0):
+    """(f_low, f_high) [Hz] where the digital notch (9) has gain ``level_db``, exactly.
+
+    With Omega = tan(w T/2), (9) is the prototype (6) in Omega with centre Omega_c of
+    (8b), so abs(G)^2 = L^2 gives abs(Omega_c^2 - Omega^2) = 2 xi r Omega_c Omega with
+    r = sqrt((L^2 - a^2)/(1 - L^2)); the two positive roots, mapped back by
+    f = arctan(Omega)/(pi T), are the edges.  ``level_db`` must lie between the depth
+    and 0 dB.  At half power (L^2 = 1/2, -3.01 dB), r = sqrt(1 - 2 a^2): the width
+    grows, and saturates, as the notch deepens.
+    """
+    omega = prewarped_omega(f_hz, Ts)
+    depth = _depth_factor(depth_db)
+    xi = positive("xi", xi)
+    kappa = 2 * xi * omega * _level_ratio(depth, level_db)
+    root = np.sqrt(kappa * kappa + 4 * omega * omega)
+    lo, hi = (root - kappa) / 2, (root + kappa) / 2
+    return float(np.arctan(lo) / (np.pi * Ts)), float(np.arctan(hi) / (np.pi * Ts))
+
+
+def xi_to_cover(f_hz, Ts, depth_db, f_lo_hz, f_hi_hz, level_db=-10.0):
+    """Smallest damping xi for which the notch (9) centred at f_hz attenuates to
+    ``level_db`` or below over the whole band [f_lo_hz, f_hi_hz] (f_lo < f_hz < f_hi).
+
+    Inverts :func:`band_edges_hz` at each end of the band:
+    xi = abs(Omega_c^2 - Omega^2) / (2 r Omega_c Omega) with Omega = tan(pi f T); the
+    larger of the two values is binding.
+    """
+    omega = prewarped_omega(f_hz, Ts)
+    f_lo_hz = below_nyquist("f_lo_hz", f_lo_hz, Ts)
+    f_hi_hz = below_nyquist("f_hi_hz", f_hi_hz, Ts)
+    if not f_lo_hz < f_hz < f_hi_hz:
+        raise ValueError(f"need f_lo_hz < f_hz < f_hi_hz, got {f_lo_hz:g}, {f_hz:g}, "
+                         f"{f_hi_hz:g}")
+    r = _level_ratio(_depth_factor(depth_db), level_db)
+    t = np.tan(np.pi * np.array([f_lo_hz, f_hi_hz]) * Ts)
+    return float(np.max(np.abs(omega**2 - t**2) / (2 * r * omega * t)))
