@@ -223,3 +223,14 @@ def test_bandpass_gain_against_the_response_at_fc():
         w = 2 * np.pi * fc * TS
         z = np.exp(1j * w)
         assert K * abs(z * z - 1) / abs(z * z - 2 * r * np.cos(w) * z + r * r) == pytest.approx(1.0, abs=1e-12)
+
+
+def test_excitation_with_one_amplitude_per_tone():
+    tones = np.array([7000.0, 7050.0])
+    x = est.excitation(tones, TS, 50, amplitude=[2.0, 0.5], phases=[0.3, 1.0])
+    k = np.arange(50)
+    manual = (2.0 * np.cos(2 * np.pi * 7000 * TS * k + 0.3)
+              + 0.5 * np.cos(2 * np.pi * 7050 * TS * k + 1.0))
+    assert np.allclose(x, manual, rtol=0, atol=1e-12)
+    with pytest.raises(ValueError, match="amplitude must be a scalar or have the shape"):
+        est.excitation(tones, TS, 50, amplitude=[1.0, 2.0, 3.0])

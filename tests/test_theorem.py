@@ -92,3 +92,49 @@ def test_y_star_bound_46_with_the_resonance_frequency():
     assert theorem.y_star_bound(amps, tones, 7400.0, TS) == pytest.approx(manual, rel=1e-12)
     lam = np.cos(2 * np.pi * 7400 * TS)
     assert theorem.y_star_bound_exact(amps, tones, lam, TS) == pytest.approx(manual, rel=1e-12)
+
+
+def test_bound_infimum_is_the_limit_at_the_best_window(x):
+    lam_star = est.lambda_star(x)
+    hs = np.arange(2, 400, 7)
+    value, a = theorem.bound_infimum(x, lam_star, hs)
+    brute = min(theorem.bound_limit(a.M, theorem.excitation_level(x, h), h) for h in hs)
+    assert value == pytest.approx(brute, rel=1e-12) and a.h in hs
+    assert value == pytest.approx(a.M * a.h / a.delta, rel=1e-12)
+    for mu in (1e-3, 0.1, 0.9):       # no step size and window beats it
+        b = theorem.best_h(x, mu / a.gamma, lam_star, hs)
+        assert theorem.bound(mu / a.gamma, b.M, b.delta, b.h) > value
+
+
+def test_transient_gain_and_contraction_exponent_by_hand():
+    x = np.array([1.0, 2.0, 3.0, 0.5, 4.0, 1.0])
+    # factors abs(1 - 0.5 x^2) of x[1:-1]: 1, 3.5, 0.875, 7 -> best run 3.5 * 0.875 * 7
+    assert theorem.transient_gain(x, 0.5) == pytest.approx(3.5 * 0.875 * 7, rel=1e-12)
+    assert theorem.contraction_exponent(x, 0.5) == pytest.approx(
+        np.mean(np.log([1.0, 3.5, 0.875, 7.0])), rel=1e-12)
+    # factors 0.2, 3, 1.4, 0.2: the best interval drops the contracting ends
+    y = np.array([0.0, 1.0, 5.0, 3.0, 1.0, 0.0]) ** 0.5
+    assert theorem.transient_gain(y, 0.8) == pytest.approx(3.0 * 1.4, rel=1e-12)
+
+
+def test_transient_gain_is_one_under_38_and_grows_beyond(x):
+    g = est.theorem1_step_limit(x)
+    assert theorem.transient_gain(x, 0.9 * g) == 1.0                        # (52)-(53)
+    assert theorem.transient_gain(x, 4 * g) > theorem.transient_gain(x, 3 * g) > 1.0
+    assert theorem.contraction_exponent(x, 0.9 * g) < 0
+
+
+def test_ultimate_error_and_excursion_threshold(x):
+    g = est.theorem1_step_limit(x)
+    lam_star = est.lambda_star(x)
+    traj = est.lms(x, 0.5 * g)
+    direct = np.abs(traj[x.size // 2:] - lam_star).max()
+    assert theorem.ultimate_error(x, 0.5 * g, lam_star) == pytest.approx(direct, rel=1e-12)
+    batch = theorem.ultimate_error(np.stack([x, 2 * x]), 0.5 * g)
+    assert batch[0] == pytest.approx(direct, rel=1e-12) and batch.shape == (2,)
+    mus = np.geomspace(0.1, 40, 30) * g
+    mu_x = theorem.excursion_threshold(x, mus, lam_star)
+    i = int(np.nonzero(mus == mu_x)[0][0])
+    assert theorem.ultimate_error(x, mus[i], lam_star) > 1
+    assert theorem.ultimate_error(x, mus[i - 1], lam_star) <= 1
+    assert np.isnan(theorem.excursion_threshold(x, mus[:3], lam_star))

@@ -23,10 +23,12 @@ class StepSizeWarning(UserWarning):
 # --- excitation and filters ---------------------------------------------------------
 
 def excitation(tones_hz, Ts, n, amplitude=1.0, phases=None):
-    """Multi-tone excitation, eq. (10): sum_i amplitude cos(2 pi f_i Ts k + phase_i).
+    """Multi-tone excitation, eq. (10): sum_i a_i cos(2 pi f_i Ts k + phase_i).
 
     ``tones_hz`` below Nyquist, ``n`` samples, ``phases`` in rad (default zero, as in
-    (63)/(66)).  Returns an array of shape (n,).
+    (63)/(66)); ``amplitude`` is one a for every tone (the paper's unit tones) or one
+    a_i per tone (a sum of tones as the band-passed PES carries them, (11)).  Returns
+    an array of shape (n,).
     """
     Ts = positive("Ts", Ts)
     tones = np.atleast_1d(finite_array("tones_hz", tones_hz, ndim=1))
@@ -36,8 +38,12 @@ def excitation(tones_hz, Ts, n, amplitude=1.0, phases=None):
     phases = np.zeros_like(tones) if phases is None else finite_array("phases", phases, ndim=1)
     if phases.shape != tones.shape:
         raise ValueError(f"phases must have the shape of tones_hz {tones.shape}, got {phases.shape}")
+    amplitude = finite_array("amplitude", amplitude, ndim=(0, 1))
+    if amplitude.ndim == 1 and amplitude.shape != tones.shape:
+        raise ValueError(f"amplitude must be a scalar or have the shape of tones_hz {tones.shape}, "
+                         f"got {amplitude.shape}")
     k = np.arange(n)
-    return amplitude * np.cos(2 * np.pi * np.outer(k, tones) * Ts + phases).sum(axis=1)
+    return (amplitude * np.cos(2 * np.pi * np.outer(k, tones) * Ts + phases)).sum(axis=1)
 
 
 def bandpass_gain(fc_hz, r, Ts):

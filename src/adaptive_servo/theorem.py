@@ -133,3 +133,105 @@ def best_h(x, mu, lam_star=None, h_values=None):
     if best is None:
         raise ValueError("no window h gives delta > 0: the signal is not persistently exciting")
     return best[1]
+
+
+def _window_grid(n):
+    """Default windows h of (36) for a record of n samples (log-spaced)."""
+    return np.unique(np.geomspace(2, max(2, min(n // 4, 20000)), 200).astype(int))
+
+
+def bound_infimum(x, lam_star=None, h_values=None):
+    """The smallest value Theorem 1's bound (39) can take for this signal.
+
+    N(mu) increases with mu (40) and tends to M h / delta(h) as mu -> 0 (text after
+    (40)), so its infimum over 0 < mu < 1/gamma and over the windows h is
+    min_h M h / delta(h).  Returns (value, Assumptions at the best h).
+    """
+    x = finite_array("x", x, ndim=1)
+    if lam_star is None:
+        lam_star = optimum_lambda(x)
+    h_values = _window_grid(x.size) if h_values is None else np.asarray(h_values, int)
+    M = float(np.max(np.abs(q(x, lam_star))))
+    best = None
+    for h in h_values:
+        delta = excitation_level(x, h)
+        if delta > 0 and (best is None or M * h / delta < best[0]):
+            best = (M * h / delta, int(h), delta)
+    if best is None:
+        raise ValueError("no window h gives delta > 0: the signal is not persistently exciting")
+    value, h, delta = best
+    return value, Assumptions(gamma=float(np.max(x * x)), h=h, delta=delta, M=M,
+                              lam_star=float(lam_star))
+
+
+def _factors(x, mu):
+    """abs(1 - mu x_{k-1}^2) of (32), one per update k >= 2."""
+    x = finite_array("x", x, ndim=1)
+    mu = positive("mu", mu)
+    if x.size < 3:
+        raise ValueError(f"x must hold at least 3 samples, got {x.size}")
+    return np.abs(1.0 - mu * x[1:-1] ** 2)
+
+
+def contraction_exponent(x, mu):
+    """Average growth rate of the homogeneous part of (32): mean_k log abs(1 - mu x_{k-1}^2).
+
+    Negative: e_{k+1} = (1 - mu x_{k-1}^2) e_k decays on average (by that many nepers per
+    sample), whether or not every factor lies in [0, 1] as the proof's (52) asks.
+    """
+    with np.errstate(divide="ignore"):
+        return float(np.mean(np.log(_factors(x, mu))))
+
+
+def transient_gain(x, mu):
+    """Largest gain of the transition of (32) over any interval of the record.
+
+    max over l <= k of prod_{i=l}^{k} abs(1 - mu x_{i-1}^2) (at least 1, the empty
+    product).  Under (38) every factor lies in [0, 1] and the gain is 1, the bound
+    abs(Phi) <= 1 of (52)-(53); beyond (38) the factors above 1 inside the excitation
+    pulses multiply.  Maximum-subarray sum of the logarithms (Kadane).
+    """
+    with np.errstate(divide="ignore"):
+        logs = np.log(_factors(x, mu))
+    best = run = 0.0
+    for v in logs:
+        run = max(0.0, run + v)
+        best = max(best, run)
+    return float(np.exp(best))
+
+
+def ultimate_error(x, mu, lam_star=None, lam0=0.0, every=1):
+    """Observed ultimate error of LMS (31): max abs(lambda_k - lambda*) over the second
+    half of the record (each row of a batch against its own lambda*).
+
+    A step size beyond 1/gamma is run on purpose (no StepSizeWarning); an overflowing
+    run gives inf.
+    """
+    import warnings
+    from .estimator import StepSizeWarning, lms
+    x = finite_array("x", x, ndim=(1, 2))
+    rows = np.atleast_2d(x)
+    if lam_star is None:
+        lam_star = [optimum_lambda(r) for r in rows]
+    lam_star = np.broadcast_to(np.asarray(lam_star, float), rows.shape[:1])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", StepSizeWarning)
+        with np.errstate(over="ignore", invalid="ignore"):
+            traj = np.atleast_2d(lms(rows, mu, lam0, every=every))
+            err = np.abs(traj[:, traj.shape[1] // 2:] - lam_star[:, None]).max(axis=1)
+    err = np.where(np.isfinite(err), err, np.inf)
+    return err if x.ndim == 2 else float(err[0])
+
+
+def excursion_threshold(x, mus, lam_star=None, limit=1.0):
+    """Smallest step size of the increasing grid ``mus`` whose ultimate error
+    (:func:`ultimate_error`) exceeds ``limit`` (default 1: the estimate has left any
+    useful range); NaN when none does."""
+    mus = positive_array("mus", mus)
+    if mus.ndim != 1 or np.any(np.diff(mus) <= 0):
+        raise ValueError(f"mus must be a strictly increasing 1-D grid, got {mus!r}")
+    limit = positive("limit", limit)
+    for mu in mus:
+        if ultimate_error(x, mu, lam_star) > limit:
+            return float(mu)
+    return float("nan")
