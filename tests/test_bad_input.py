@@ -101,6 +101,11 @@ CASES = [
     (theorem.y_star_bound_exact, ([1.0], [7000.0], 2.0, TS), {}, ValueError, "lam_star must lie in"),
     (theorem.error_recursion, (X, 0.0, 0.1, 0.2), {}, ValueError, "mu must be > 0"),
     (theorem.best_h, (X, -1.0), {}, ValueError, "mu must be > 0"),
+    (theorem.bound_infimum, (np.zeros(50),), {}, ValueError, "x must not be identically zero"),
+    (theorem.contraction_exponent, (X, 0.0), {}, ValueError, "mu must be > 0"),
+    (theorem.transient_gain, (X[:2], 1e-3), {}, ValueError, "x must hold at least 3 samples"),
+    (theorem.ultimate_error, (X, -1e-3), {}, ValueError, "mu must be > 0"),
+    (theorem.excursion_threshold, (X, [1e-3, 1e-4]), {}, ValueError, "mus must be a strictly increasing"),
     # experiment
     (experiment.simulate, (experiment.MODE1, 0), {}, ValueError, "n must be > 0"),
     (experiment.tone_responses, (X, [7000.0, 20000.0], TS), {}, ValueError, "tones_hz\\[1\\] must lie in"),
