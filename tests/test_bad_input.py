@@ -8,6 +8,7 @@ import pytest
 
 from adaptive_servo import (estimator, experiment, fleet, fxlms, hdd, lti, notch, paper,
                             plotting, report, theorem)
+from adaptive_servo import bias
 
 TS = paper.TS
 T2 = 1.0 / paper.FX_SAMPLING_HZ
@@ -175,6 +176,13 @@ CASES = [
     (experiment.mode_for_lambda_star, (1.5, experiment.MODE1, 0), {}, ValueError, "lam must lie in"),
     (experiment.mode_for_lambda_star, (-0.4, experiment.MODE1, 0), {"bracket_hz": (8000.0, 7000.0)}, ValueError,
      "bracket_hz must be increasing"),
+    # bias (the closed-loop bias study)
+    (bias.tone_set, (7500.0, 1000.0, 30.0), {}, ValueError, "width_hz must be a whole multiple"),
+    (bias.scaled_noise, (-1.0,), {}, ValueError, "scale must be >= 0"),
+    (bias.bias_hz, (experiment.MODE1, 2), {}, ValueError, "mode_index must be in"),
+    (bias.estimate_curve_hz, (experiment.MODE1, 0, [NAN]), {}, ValueError, "modes_hz must contain only finite"),
+    (bias.noise_alone, (experiment.Scenario(ONE, ([1.0], [1.0]), noise=experiment.NO_NOISE),), {}, ValueError,
+     "scenario.noise must have a nonzero"),
     # report
     (report.table, (("a", "b"), [(1.0, 2.0)]), {"formats": (".1f",)}, ValueError, "formats must give one entry per column"),
     (report.Comparison, ("x", "s", 1.0, 1.0, 0.1), {"expect": "perhaps"}, ValueError, "expect must be 'agree' or 'differ'"),

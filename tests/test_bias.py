@@ -1,0 +1,64 @@
+"""The study helpers of adaptive_servo.bias: tone sets, noise scaling, expected bias."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from adaptive_servo import bias, estimator, experiment, paper
+
+R = dataclasses.replace
+
+
+def test_tone_set_is_the_printed_tone_sets():
+    assert np.array_equal(bias.tone_set(7500.0, 1000.0, 50.0), paper.TONES_MODE1_HZ)
+    assert np.array_equal(bias.tone_set(10000.0, 1000.0, 50.0), paper.TONES_MODE2_HZ)
+    assert bias.tone_set(7400.0, 200.0, 100.0).tolist() == [7300.0, 7400.0, 7500.0]
+
+
+def test_scaled_noise_scales_both_rms_values_and_keeps_the_corner():
+    n = bias.scaled_noise(2.5, experiment.Noise(20.0, 500.0, 2.0))
+    assert (n.nrro_rms, n.nrro_corner_hz, n.measurement_rms) == (50.0, 500.0, 5.0)
+    assert bias.scaled_noise(0.0) == experiment.NO_NOISE
+
+
+def test_noise_free_bias_is_the_tone_weighted_lambda_star():
+    # (21) from the closed-loop tone amplitudes, an independent path
+    lam = experiment.predicted_lambda_star(experiment.MODE1)
+    expected = float(estimator.frequency_hz(lam, paper.TS)) - 7400.0
+    assert bias.bias_hz(experiment.MODE1) == pytest.approx(expected, abs=1e-6)
+    assert 150.0 < expected < 260.0            # the study's closed-loop bias
+
+
+def test_noisy_bias_and_curve_agree_with_lambda_star_parts():
+    parts = experiment.lambda_star_parts(experiment.MODE1, 0)
+    assert bias.bias_hz(experiment.MODE1, noise=True) == pytest.approx(parts.total_hz, abs=1e-6)
+    curve = bias.estimate_curve_hz(experiment.MODE1, 0, [7000.0, 7400.0])
+    assert curve[1] == pytest.approx(parts.noisy_hz, abs=1e-6)
+    assert curve[0] < curve[1]                 # the estimate moves with the mode here
+    parts2 = experiment.lambda_star_parts(experiment.MODE2, 1)
+    assert bias.bias_hz(experiment.MODE2, 1, noise=True) == pytest.approx(parts2.total_hz, abs=1e-6)
+
+
+def test_noise_alone_splits_the_expected_autocorrelation():
+    sc = experiment.MODE1
+    lam, share = bias.noise_alone(sc)
+    R_all = experiment.expected_autocorrelation(sc, 1)
+    R_tones = experiment.expected_autocorrelation(sc, 1, noise=False)
+    R_noise = R_all - R_tones
+    assert lam == pytest.approx(R_noise[1] / R_noise[0], rel=1e-9)
+    assert share == pytest.approx(R_noise[0] / R_all[0], rel=1e-9)
+    assert 0.0 < share < 0.1
+
+
+@pytest.mark.parametrize("call, fragment", [
+    (lambda: bias.tone_set(7500.0, 1000.0, 30.0), "width_hz must be a whole multiple"),
+    (lambda: bias.tone_set(7500.0, -1.0, 50.0), "width_hz must be > 0"),
+    (lambda: bias.scaled_noise(-1.0), "scale must be >= 0"),
+    (lambda: bias.bias_hz(experiment.MODE1, 2), "mode_index must be in"),
+    (lambda: bias.estimate_curve_hz(experiment.MODE1, 0, [7000.0, np.nan]), "modes_hz must"),
+    (lambda: bias.noise_alone(R(experiment.MODE1, noise=experiment.NO_NOISE)), "scenario.noise"),
+])
+def test_bad_input(call, fragment):
+    with pytest.raises(ValueError, match=fragment):
+        call()
