@@ -413,3 +413,99 @@ def simulate_open_loop(scenario, n=20000, settle=2000, amplitude=1.0):
     pes = pes - np.polyval(np.polyfit(k, pes, 1), k)
     b, a = scenario.bpf
     return Run(ext, pes, signal.lfilter(b, a, pes), settle)
+
+
+# --- the experiment on any loop -----------------------------------------------------------
+
+DEFAULT_MU_FRACTION = 0.05
+"""Step size :func:`estimate` uses when none is given, as a fraction of Theorem 1's
+1/gamma (38) for the band-passed PES it sees.  For paper 1's loop it converges within
+the first half of 20,000 samples and the time average stays within 6 Hz of lambda*
+(0.25 of 1/gamma biases it by 20-40 Hz, 0.02 has not converged by then)."""
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """Result of :func:`estimate` (frequencies in Hz; signals in the loop's own units).
+
+    ``lms_hz``: the paper's estimate, the time average of lambda over the second half of
+    the LMS run, as a frequency (22); ``lambda_star_hz``: R(1)/R(0) of the band-passed
+    PES (21); ``corrected_hz``: the peak of the plant recovered with the loop's own
+    controller and notches (closed-loop bias removed).
+    """
+
+    lms_hz: float
+    lambda_star_hz: float
+    corrected_hz: float
+    mu: float
+    excitation: np.ndarray
+    pes: np.ndarray
+    filtered: np.ndarray
+    lam: np.ndarray
+    settle: int
+
+
+def settle_samples(loop, n):
+    """Samples until the loop's slowest closed-loop pole has decayed by e^-7 (within
+    [200, n // 4]): the transient the estimator must not see."""
+    r = np.max(np.abs(np.linalg.eigvals(np.asarray(loop.excitation_to_pes().A, float))))
+    k = 200 if r <= 0 else int(np.ceil(7.0 / max(-np.log(r), 1e-12)))
+    return int(np.clip(k, 200, max(200, n // 4)))
+
+
+def corrected_from_pes(loop, pes, tones_hz, amplitude=1.0, start=0):
+    """Resonance frequency from the PES of a tone experiment, with the loop undone.
+
+    The record (starting at sample ``start`` of the excitation) is fitted tone by tone,
+    T = -P S; the plant follows with the loop's own controller and notches,
+    P = -T/(1 + C N T); the rigid body is divided out (abs(w^2 P)) and the peak over the
+    tone grid refined by a parabola in log magnitude.  The tone grid must straddle the
+    peak.  Units of ``pes`` are the plant's output units.
+    """
+    tones = finite_array("tones_hz", tones_hz, ndim=1)
+    Ts = loop.Ts
+    T = tone_responses(pes, tones, Ts, amplitude) * np.exp(-2j * np.pi * tones * Ts * start)
+    CN = loop.response(tones, "controller") * loop.response(tones, "notches")
+    mode = np.abs(open_loop_from_closed(T, CN)) * (2 * np.pi * tones) ** 2
+    return float(parabolic_peak(tones, np.log(mode))[0])
+
+
+def estimate(loop, tones_hz, bpf, *, n=20000, seed=0, amplitude=1.0, noise=None, mu=None,
+             settle=None):
+    """The paper's estimation experiment on any :class:`~adaptive_servo.loop.Loop`.
+
+    The loop is excited with equal tones (10) of ``amplitude`` (the plant's input units)
+    at the actuator input; ``noise`` (a :class:`Noise` in the plant's output units, or
+    None for a noise-free run) is added at the output and reaches the PES through S; the
+    band-pass filter ``bpf`` = (b, a) cleans the PES; the LMS recursion (31) runs with
+    step ``mu`` (default :data:`DEFAULT_MU_FRACTION` of 1/gamma).  The first ``settle``
+    samples (default :func:`settle_samples`) are the loop's transient and are not used.
+    Returns an :class:`Estimate`.
+    """
+    from .loop import Loop
+    if not isinstance(loop, Loop):
+        raise ValueError(f"loop must be an adaptive_servo.Loop, got {type(loop).__name__}")
+    n = int(positive("n", n))
+    if n < 1000:
+        raise ValueError(f"n must be at least 1000 samples, got {n}")
+    b, a = (finite_array(f"bpf {k}", c, ndim=1) for k, c in zip("ba", bpf))
+    if noise is not None and not isinstance(noise, Noise):
+        raise ValueError(f"noise must be None or an experiment.Noise, got {noise!r}")
+    Ts = loop.Ts
+    settle = settle_samples(loop, n) if settle is None else int(settle)
+    if not 0 <= settle <= n // 2:
+        raise ValueError(f"settle must lie in [0, {n // 2}], got {settle}")
+    ext = estimator.excitation(tones_hz, Ts, n, amplitude)
+    pes = lti.simulate(loop.excitation_to_pes(), ext)
+    if noise is not None and (noise.nrro_rms or noise.measurement_rms):
+        d = noise_to_pes(noise, n, Ts, np.random.default_rng(seed))
+        pes = pes - lti.simulate(loop.sensitivity(), d)
+    filtered = signal.lfilter(b, a, pes)
+    x = filtered[settle:]
+    mu = DEFAULT_MU_FRACTION * estimator.theorem1_step_limit(x) if mu is None else positive("mu", mu)
+    lam = estimator.lms(x, mu)
+    return Estimate(
+        lms_hz=float(estimator.frequency_hz(np.mean(lam[lam.size // 2:]), Ts)),
+        lambda_star_hz=float(estimator.frequency_hz(estimator.lambda_star(x), Ts)),
+        corrected_hz=corrected_from_pes(loop, pes[settle:], tones_hz, amplitude, settle),
+        mu=float(mu), excitation=ext, pes=pes, filtered=filtered, lam=lam, settle=settle)
