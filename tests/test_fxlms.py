@@ -332,3 +332,33 @@ def test_update_first_needs_a_plant_without_direct_term(models):
         fxlms.simulate(direct, models[1], d, d, 0.1, update_first=True)
     with pytest.raises(ValueError, match="update_first must be True or False"):
         fxlms.simulate(Gu, models[1], d, d, 0.1, update_first="yes")
+
+
+def test_eq9_floquet_radius_equals_a_direct_run_of_9_and_the_average_for_small_steps():
+    P, V, mu = 0.8 * np.exp(0.6j), 0.9, 0.4
+    c0, c1 = fxlms.two_tap(P, F, T)
+    k = np.arange(-2, 25 * 40)
+    v = V * np.cos(2 * np.pi * F * T * k + 1.1)       # another phase than the function's
+    eps = np.array([1.0, -0.3])
+    norms = []
+    for i in range(2, k.size):
+        x, x1 = v[[i, i - 1]], v[[i - 1, i - 2]]
+        eps = eps - mu * x * ((c0 * x + c1 * x1) @ eps)
+        if (i - 2) % 25 == 24:
+            norms.append(np.linalg.norm(eps))
+    rate = (norms[-1] / norms[-11]) ** (1 / 250)
+    assert rate == pytest.approx(fxlms.eq9_floquet_radius(P, F, T, mu, V), rel=1e-6)
+    # for small steps the average over a period is (14)
+    small = 1e-4
+    assert fxlms.eq9_floquet_radius(P, F, T, small, V) == pytest.approx(
+        fxlms.mean_spectral_radius(P, F, T, small, V), abs=1e-9)
+
+
+def test_eq9_mu_limit_brackets_its_radius_and_exceeds_the_loop_for_p_equal_1(models):
+    Gu = models[0]
+    V = abs(fxlms.frequency_response(Gu, F))
+    lim = fxlms.eq9_mu_limit(1.0, F, T, V)
+    assert fxlms.eq9_floquet_radius(1.0, F, T, 0.999 * lim, V) < 1
+    assert fxlms.eq9_floquet_radius(1.0, F, T, 1.001 * lim, V) > 1
+    assert lim == pytest.approx(3.9604, abs=1e-3)          # independent audit a5
+    assert lim > 5 * fxlms.exact_mu_limit(Gu, Gu, F, T)

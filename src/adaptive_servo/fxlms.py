@@ -624,6 +624,44 @@ def exact_mu_limit(Gu, Gu_hat, f_hz, Ts, *, normalised=False, update_first=False
     return float(lo)
 
 
+def eq9_floquet_radius(P, f_hz, Ts, mu, V=1.0, phase=_FLOQUET_PHASE):
+    """Per-sample spectral radius of the paper's error model (9)-(10), not averaged.
+
+    eps(k+1) = [I - mu x(k) p(k)^T] eps(k) with p(k) = c0 x(k) + c1 x(k-1), (c0, c1) of
+    P by (10)-(12), x(k) = [v_k, v_{k-1}] of a tone of amplitude V: the per-sample
+    matrices of (13), multiplied over one period (Floquet).  P acts on x while eps is
+    held (the step from (8) to (9)), so unlike :func:`floquet_radius` the plant has no
+    memory; unlike the averaged (14) the variation within a period is kept.
+    """
+    mu, V = positive("mu", mu), positive("V", V)
+    c0, c1 = two_tap(P, f_hz, Ts)
+    from fractions import Fraction
+    period = Fraction(float(f_hz) * float(Ts)).limit_denominator(600).denominator
+    v = V * np.cos(_omega_T(f_hz, Ts) * np.arange(-2, period) + phase)
+    Phi = np.eye(2)
+    for k in range(2, period + 2):
+        x, x1 = v[[k, k - 1]], v[[k - 1, k - 2]]
+        Phi = (np.eye(2) - mu * np.outer(x, c0 * x + c1 * x1)) @ Phi
+    return float(np.max(np.abs(np.linalg.eigvals(Phi))) ** (1.0 / period))
+
+
+def eq9_mu_limit(P, f_hz, Ts, V=1.0, lo=1e-5, hi=1e3, iterations=50):
+    """Largest mu with :func:`eq9_floquet_radius` below 1 (bisection in log mu, as
+    :func:`exact_mu_limit`): the step-size limit of (9)-(10) without averaging."""
+    lo, hi = positive("lo", lo), positive("hi", hi)
+    if hi <= lo:
+        raise ValueError(f"hi must exceed lo, got lo={lo:g}, hi={hi:g}")
+    unstable = lambda mu: eq9_floquet_radius(P, f_hz, Ts, mu, V) >= 1.0
+    if unstable(lo):
+        return 0.0
+    if not unstable(hi):
+        return hi
+    for _ in range(int(iterations)):
+        mid = np.sqrt(lo * hi)
+        lo, hi = (lo, mid) if unstable(mid) else (mid, hi)
+    return float(lo)
+
+
 def convergence_time_s(eps_norm, Ts, level=0.02):
     """Time [s] after which abs(eps) stays at or below ``level`` times its first value."""
     eps_norm = finite_array("eps_norm", eps_norm, ndim=1)
