@@ -44,7 +44,7 @@ const empty_solutions = solutions.filter(s => !s.querySelector('.cell_output')).
 const wide = [];
 for (const e of document.querySelectorAll('article pre, article .cell_output, article table, article div.math, article mjx-container[display="true"]')) {
   if (e.scrollWidth > e.clientWidth + 2 || e.getBoundingClientRect().right > document.querySelector('article').getBoundingClientRect().right + 2)
-    wide.push((e.tagName + ' ' + text(e).slice(0, 50)).replace(/\s+/g, ' '));
+    wide.push((e.tagName + ' ' + Array.from(text(e)).slice(0, 50).join('')).replace(/\s+/g, ' '));
 }
 return {images: imgs.length, bad_imgs: bad_imgs, maths: maths.length, unrendered: unrendered, math_errors: errors,
         raw_tables: raw_tables, stray: stray, empty: empty, figures: out_imgs.length, uncaptioned: uncaptioned,
