@@ -39,3 +39,60 @@ def test_loop_metrics_match_single_drive_margins():
     assert fc[0] == pytest.approx(hdd.crossover_hz(Lr), rel=1e-3)
     assert pm[0] == pytest.approx(hdd.phase_margin_deg(Lr), abs=0.05)
     assert gm[0] == pytest.approx(hdd.gain_margin_db(Lr), abs=0.05)
+
+
+def test_draw_keeps_its_random_numbers_across_choices():
+    base = fleet.draw(500, seed=3)
+    none = fleet.draw(500, seed=3, spread=0.0, temp_coeff=0.0, damping=(0.03, 0.03))
+    assert np.array_equal(none.f1_hz, np.full(500, paper.MODE1_HZ_ESTIMATED))
+    assert np.array_equal(none.f2_hz, np.full(500, paper.MODE2_HZ_ESTIMATED))
+    assert np.array_equal(none.xi1, np.full(500, 0.03))
+    assert np.array_equal(base.temp_c, none.temp_c)       # same draw order
+    drift = 1 - 0.001 * (base.temp_c - 25)
+    m1 = base.f1_hz / (paper.MODE1_HZ_ESTIMATED * drift) - 1
+    assert np.abs(m1).max() <= 0.1 + 1e-12 and np.abs(m1).max() > 0.09
+    assert 0.015 <= base.xi2.min() and base.xi2.max() <= 0.045
+    assert np.array_equal(base.subset(7).f2_hz, base.f2_hz[:7])
+
+
+def test_tone_estimates_equal_the_single_drive_experiment():
+    import dataclasses
+    from adaptive_servo import estimator, experiment
+    drives = fleet.Fleet(np.array([7420.0, 6600.0]), np.array([10050.0, 9900.0]),
+                         np.array([0.03, 0.02]), np.array([0.03, 0.04]), np.zeros(2))
+    lam, peak, interior = fleet.tone_estimates(drives, paper.TONES_MODE1_HZ, experiment.MODE1.bpf)
+    for i in range(2):
+        sc = dataclasses.replace(experiment.MODE1, modes=((drives.f1_hz[i], drives.xi1[i]),
+                                                          (drives.f2_hz[i], drives.xi2[i])))
+        assert lam[i] == pytest.approx(experiment.predicted_lambda_star(sc), abs=1e-12)
+    assert list(interior) == [True, False]
+    f = np.linspace(7300, 7500, 2001)       # peak of abs(w^2 P) on a fine grid
+    P = hdd.frequency_response(hdd.plant(((7420.0, 0.03), (10050.0, 0.03))), f)
+    assert peak[0] == pytest.approx(f[np.argmax(np.abs(P) * f**2)], abs=3.0)
+    assert peak[1] == pytest.approx(estimator.frequency_hz(lam[1], TS), abs=1e-9)
+
+
+@pytest.mark.parametrize("model", ["derived", "printed"])
+def test_evaluate_equals_the_per_drive_functions(model):
+    drives = fleet.Fleet(F1, F2, XI, XI, np.zeros(3))
+    f = np.concatenate([np.geomspace(100, 4000, 300), np.linspace(4000, 11330, 1200)[1:]])
+    wide = [fleet.fixed_notches(3, 7400.0, 1.0), fleet.fixed_notches(3, 10050.0, 1.0)]
+    out = fleet.evaluate(drives, {"none": [], "wide": wide}, f, estimator_model=model, chunk=2)
+    C = fleet.controller_response(f, estimator_model=model)
+    for name, pairs in (("none", []), ("wide", wide)):
+        L = C * fleet.plant_response(F1, F2, XI, XI, f)
+        for b, a in pairs:
+            L = L * fleet.notch_response(b, a, f)
+        for key, ref in zip(("fc", "pm", "gm"), fleet.loop_metrics(L, f)):
+            assert np.array_equal(out[name][key], ref)
+        rad = fleet.closed_loop_radius(F1, F2, XI, XI, pairs, estimator_model=model)
+        assert np.array_equal(out[name]["stable"], rad < 1)
+    assert not np.array_equal(fleet.evaluate(drives, {"none": []}, f)["none"]["pm"],
+                              out["none"]["pm"]) or model == "derived"
+
+
+def test_margin_loss_thresholds():
+    r = {"stable": np.array([True, True, True, False]), "gm": np.array([5.0, 2.9, 5.0, 9.0]),
+         "pm": np.array([31.0, 40.0, 29.9, 40.0])}
+    assert list(fleet.margin_loss(r)) == [False, True, True, True]
+    assert list(fleet.margin_loss(r, gm_min_db=2.0, pm_min_deg=25.0)) == [False, False, False, True]

@@ -7,11 +7,13 @@ instead of 10,000 state-space objects; closed-loop stability comes from the eige
 of the assembled closed-loop matrices, batched.
 """
 
+from dataclasses import dataclass
+
 import numpy as np
 import scipy.linalg
 
 from . import hdd, notch, paper
-from ._checks import finite_array
+from ._checks import finite, finite_array, in_range
 from .lti import frequency_response
 
 
@@ -115,8 +117,12 @@ def _notch_ss(b, a):
     return A, Bv, Cv, b[:, 0]
 
 
-def closed_loop_system(f1_hz, f2_hz, xi1, xi2, notches=(), Ka=paper.KA, Ts=paper.TS, Td=paper.TD):
+def closed_loop_system(f1_hz, f2_hz, xi1, xi2, notches=(), Ka=paper.KA, Ts=paper.TS, Td=paper.TD,
+                       estimator_model="derived"):
     """Closed-loop state-space matrices of each drive, batched.
+
+    ``estimator_model`` selects the controller's form of eq. (2) (see
+    :func:`adaptive_servo.hdd.controller`: "derived" or "printed").
 
     State: plant (6), previous plant input (1), controller (4), notch states (2 each).
     Inputs: excitation e added to the plant input after the notches, and output noise d
@@ -124,15 +130,26 @@ def closed_loop_system(f1_hz, f2_hz, xi1, xi2, notches=(), Ka=paper.KA, Ts=paper
     z(k+1) = M z(k) + Be e(k) + Bd d(k) and PES(k) = Cp z(k) + Dp d(k).
     """
     f1_hz, f2_hz = _mode_arrays(f1_hz, f2_hz, xi1, xi2, Ts)
-    n = len(f1_hz)
+    return _assemble(_sampled_plant(f1_hz, f2_hz, xi1, xi2, Ka, Ts, Td), notches, Ka, Ts, Td,
+                     estimator_model)
+
+
+def _sampled_plant(f1_hz, f2_hz, xi1, xi2, Ka, Ts, Td):
+    """(Phi, G0, G1) of each drive's plant (5) sampled with ZOH and delay Td, eq. (2)."""
     A, Bv = _continuous_actuator(f1_hz, f2_hz, xi1, xi2, Ka)
     Phi, _ = _zoh_pairs(A, Bv, Ts)
     Phi_rest, G0 = _zoh_pairs(A, Bv, Ts - Td)
     _, Gd = _zoh_pairs(A, Bv, Td)
-    G1 = np.einsum("nij,nj->ni", Phi_rest, Gd)
+    return Phi, G0, np.einsum("nij,nj->ni", Phi_rest, Gd)
+
+
+def _assemble(sampled, notches, Ka, Ts, Td, estimator_model):
+    """Closed-loop matrices (see :func:`closed_loop_system`) from the sampled plants."""
+    Phi, G0, G1 = sampled
+    n = Phi.shape[0]
     Cy = np.zeros(6)
     Cy[4] = 1.0
-    ctrl = hdd.controller(Ts=Ts, Td=Td, Ka=Ka)
+    ctrl = hdd.controller(Ts=Ts, Td=Td, Ka=Ka, estimator_model=estimator_model)
     Ac, Bc, Cc, Dc = (np.asarray(m, float) for m in (ctrl.A, ctrl.B, ctrl.C, ctrl.D))
     blocks = [_notch_ss(np.broadcast_to(b, (n, 3)), np.broadcast_to(a, (n, 3))) for b, a in notches]
     size = 11 + 2 * len(blocks)
@@ -169,12 +186,18 @@ def closed_loop_system(f1_hz, f2_hz, xi1, xi2, notches=(), Ka=paper.KA, Ts=paper
     return M, Be, Bd, Cp, np.full(n, -1.0)
 
 
-def closed_loop_radius(f1_hz, f2_hz, xi1, xi2, notches=(), Ka=paper.KA, Ts=paper.TS, Td=paper.TD):
+def closed_loop_radius(f1_hz, f2_hz, xi1, xi2, notches=(), Ka=paper.KA, Ts=paper.TS, Td=paper.TD,
+                       estimator_model="derived"):
     """Spectral radius of the closed loop of each drive (< 1: stable).
 
-    ``notches``: sequence of (b, a) pairs, each b and a of shape (drives, 3) or (3,).
+    ``notches``: sequence of (b, a) pairs, each b and a of shape (drives, 3) or (3,);
+    ``estimator_model``: the controller's form of eq. (2), "derived" or "printed".
     """
-    M = closed_loop_system(f1_hz, f2_hz, xi1, xi2, notches, Ka, Ts, Td)[0]
+    M = closed_loop_system(f1_hz, f2_hz, xi1, xi2, notches, Ka, Ts, Td, estimator_model)[0]
+    return _radius(M)
+
+
+def _radius(M):
     return np.max(np.abs(np.linalg.eigvals(M)), axis=1)
 
 
@@ -208,9 +231,10 @@ def loop_metrics(L, f_hz):
     return fc, pm, gm
 
 
-def controller_response(f_hz, Ts=paper.TS, Td=paper.TD):
-    """C(e^{j w Ts}) of the paper's controller (3)/(4) on a grid."""
-    return frequency_response(hdd.controller(Ts=Ts, Td=Td), f_hz)
+def controller_response(f_hz, Ts=paper.TS, Td=paper.TD, estimator_model="derived"):
+    """C(e^{j w Ts}) of the paper's controller (3)/(4) on a grid; ``estimator_model``
+    is the form of eq. (2) its estimator uses ("derived" or "printed")."""
+    return frequency_response(hdd.controller(Ts=Ts, Td=Td, estimator_model=estimator_model), f_hz)
 
 
 def notch_response(b, a, f_hz, Ts=paper.TS):
@@ -220,11 +244,144 @@ def notch_response(b, a, f_hz, Ts=paper.TS):
     a = np.atleast_2d(finite_array("a", a, ndim=(1, 2)))
     if b.shape[1] != 3 or a.shape != b.shape:
         raise ValueError(f"b and a must be biquads of shape (drives, 3), got {b.shape} and {a.shape}")
-    return ((b[:, :1] + b[:, 1:2] * zinv + b[:, 2:3] * zinv**2)
-            / (a[:, :1] + a[:, 1:2] * zinv + a[:, 2:3] * zinv**2))
+    powers = np.vstack([np.ones_like(zinv), zinv, zinv * zinv])      # (3, len(f_hz))
+    return (b.astype(complex) @ powers) / (a.astype(complex) @ powers)
 
 
 def notches_from_lambda(lam, depth_db=paper.NOTCH_DEPTH_DB, xi=paper.NOTCH_XI, Ts=paper.TS):
     """(b, a) arrays (drives, 3) of the notches (61) for an array of lambda*."""
     pairs = [notch.from_lambda(float(l), Ts, depth_db, xi) for l in np.atleast_1d(lam)]
     return np.array([p[0] for p in pairs]), np.array([p[1] for p in pairs])
+
+
+# --- a drawn fleet and the notch strategies evaluated on it ------------------------------
+
+@dataclass(frozen=True)
+class Fleet:
+    """A population of drives: each drive's two modes (frequency [Hz], damping) and its
+    operating temperature [deg C].  Arrays of one length (the number of drives)."""
+
+    f1_hz: np.ndarray
+    f2_hz: np.ndarray
+    xi1: np.ndarray
+    xi2: np.ndarray
+    temp_c: np.ndarray
+
+    def __len__(self):
+        return self.f1_hz.size
+
+    def subset(self, n):
+        """The first ``n`` drives (the draws are independent, so this is a smaller fleet)."""
+        n = int(in_range("n", n, 1, len(self)))
+        return Fleet(*(getattr(self, k)[:n] for k in ("f1_hz", "f2_hz", "xi1", "xi2", "temp_c")))
+
+    @property
+    def modes(self):
+        """(f1_hz, f2_hz, xi1, xi2), the arguments of :func:`plant_response`."""
+        return self.f1_hz, self.f2_hz, self.xi1, self.xi2
+
+
+def draw(n, seed=0, spread=0.1, temp_range_c=(0.0, 60.0), temp_coeff=-0.001,
+         damping=(0.015, 0.045), nominal_hz=(paper.MODE1_HZ_ESTIMATED, paper.MODE2_HZ_ESTIMATED),
+         ref_temp_c=25.0):
+    """Draw a fleet of model (5) drives (the Part III study's assumptions; the paper gives
+    no spread).
+
+    f_i = f_nom,i (1 + m_i)(1 + temp_coeff (T - ref_temp_c)) with m_i uniform in
+    [-spread, spread], independent for the two modes; T uniform in ``temp_range_c``;
+    dampings uniform in ``damping``.  Draw order: T, m_1, m_2, xi_1, xi_2 from
+    ``numpy.random.default_rng(seed)``, so a fleet drawn with other spreads or dampings
+    keeps the same random numbers.
+    """
+    n = int(in_range("n", n, 1, 10**7))
+    spread = in_range("spread", spread, 0.0, 0.5)
+    t_lo, t_hi = (finite(f"temp_range_c[{i}]", t) for i, t in enumerate(temp_range_c))
+    d_lo, d_hi = (finite(f"damping[{i}]", d) for i, d in enumerate(damping))
+    if not t_lo <= t_hi:
+        raise ValueError(f"temp_range_c must be (low, high) with low <= high, got {temp_range_c!r}")
+    if not 0 < d_lo <= d_hi < 1:
+        raise ValueError(f"damping must be (low, high) with 0 < low <= high < 1, got {damping!r}")
+    temp_coeff = in_range("temp_coeff", temp_coeff, -0.01, 0.01)
+    rng = np.random.default_rng(seed)
+    temp = rng.uniform(t_lo, t_hi, n)
+    drift = 1 + temp_coeff * (temp - ref_temp_c)
+    f1 = nominal_hz[0] * (1 + rng.uniform(-spread, spread, n)) * drift
+    f2 = nominal_hz[1] * (1 + rng.uniform(-spread, spread, n)) * drift
+    xi1 = rng.uniform(d_lo, d_hi, n)
+    xi2 = rng.uniform(d_lo, d_hi, n)
+    _mode_arrays(f1, f2, xi1, xi2, paper.TS)
+    return Fleet(f1, f2, xi1, xi2, temp)
+
+
+def tone_estimates(drives, tones_hz, bpf, estimator_model="derived", Ts=paper.TS):
+    """Both estimators of each drive's mode from a noise-free closed-loop tone experiment.
+
+    The paper's lambda* (21) weights the tones (10) by abs(P S)^2 abs(H_BPF)^2 (the
+    steady state (11) through the band-pass filter (12)); the corrected estimator
+    (:func:`adaptive_servo.experiment.corrected_estimate_hz`, noise-free, so P is
+    recovered exactly) locates the peak of abs(w^2 P) on the tone grid.  A peak at an end
+    of the grid is no estimate; there the corrected estimator falls back to lambda*.
+
+    Returns (lambda_star, corrected_hz, interior) arrays of shape (drives,).
+    """
+    from . import estimator, experiment
+    tones = finite_array("tones_hz", tones_hz, ndim=1)
+    P = plant_response(*drives.modes, tones, Ts=Ts)
+    C = controller_response(tones, Ts=Ts, estimator_model=estimator_model)
+    amp = np.abs(P / (1 + C * P)) * np.abs(notch_response(*bpf, tones, Ts=Ts))
+    cosw = np.cos(2 * np.pi * tones * Ts)
+    lam = (amp**2 @ cosw) / (amp**2).sum(axis=1)
+    peak, interior = experiment.parabolic_peak(tones, np.log(np.abs(P) * (2 * np.pi * tones) ** 2))
+    peak = np.where(interior, peak, estimator.frequency_hz(lam, Ts))
+    return lam, peak, interior
+
+
+def fixed_notches(n, f_hz, xi, depth_db=paper.NOTCH_DEPTH_DB, Ts=paper.TS):
+    """The same notch (9) for ``n`` drives: (b, a) arrays of shape (n, 3)."""
+    b, a = notch.design(f_hz, Ts, depth_db, xi)
+    n = int(in_range("n", n, 1, 10**7))
+    return np.broadcast_to(b, (n, 3)), np.broadcast_to(a, (n, 3))
+
+
+def evaluate(drives, strategies, f_hz, estimator_model="derived", chunk=1000, Ts=paper.TS):
+    """Loop metrics of every drive under every notch strategy.
+
+    ``strategies`` maps a name to a sequence of (b, a) notch arrays of shape (drives, 3).
+    Each drive's plant response on the grid ``f_hz`` is computed once and shared by the
+    strategies.  Returns {name: {"fc", "pm", "gm", "peak1", "peak2", "stable"}}: crossover
+    [Hz], phase margin [deg], gain margin [dB] (:func:`loop_metrics`), the largest loop
+    gain [dB] within 3 % of each mode, and closed-loop stability (:func:`closed_loop_radius`).
+    """
+    f = finite_array("f_hz", f_hz, ndim=1)
+    chunk = int(in_range("chunk", chunk, 1, 10**6))
+    n = len(drives)
+    C = controller_response(f, Ts=Ts, estimator_model=estimator_model)
+    keys = ("fc", "pm", "gm", "peak1", "peak2")
+    out = {name: {k: np.empty(n) for k in keys} for name in strategies}
+    for lo in range(0, n, chunk):
+        sl = slice(lo, lo + chunk)
+        f1, f2, xi1, xi2 = (m[sl] for m in drives.modes)
+        PC = C * plant_response(f1, f2, xi1, xi2, f, Ts=Ts)
+        near = [np.abs(f[None, :] / fm[:, None] - 1) < 0.03 for fm in (f1, f2)]
+        for name, pairs in strategies.items():
+            L = PC
+            for b, a in pairs:
+                L = L * notch_response(b[sl], a[sl], f, Ts=Ts)
+            r = out[name]
+            r["fc"][sl], r["pm"][sl], r["gm"][sl] = loop_metrics(L, f)
+            g = 20 * np.log10(np.abs(L))
+            r["peak1"][sl], r["peak2"][sl] = (np.where(m, g, -np.inf).max(axis=1) for m in near)
+    sampled = _sampled_plant(*_mode_arrays(*drives.modes, Ts), drives.xi1, drives.xi2,
+                             paper.KA, Ts, paper.TD)
+    for name, pairs in strategies.items():
+        M = _assemble(sampled, list(pairs), paper.KA, Ts, paper.TD, estimator_model)[0]
+        out[name]["stable"] = _radius(M) < 1
+    return out
+
+
+def margin_loss(result, gm_min_db=3.0, pm_min_deg=30.0):
+    """Drives that lose margin: unstable, or gain margin below ``gm_min_db``, or phase
+    margin below ``pm_min_deg`` (boolean array; ``result`` is one entry of :func:`evaluate`)."""
+    gm_min_db = finite("gm_min_db", gm_min_db)
+    pm_min_deg = in_range("pm_min_deg", pm_min_deg, 0.0, 90.0)
+    return ~result["stable"] | (result["gm"] < gm_min_db) | (result["pm"] < pm_min_deg)
