@@ -127,6 +127,12 @@ CASES = [
     (fleet.controller_response, ([NAN],), {}, ValueError, "f_hz must contain only finite"),
     (fleet.notch_response, (np.ones((1, 2)), np.ones((1, 2)), [100.0]), {}, ValueError, "biquads of shape"),
     (fleet.notches_from_lambda, ([1.5],), {}, ValueError, "lam must lie in"),
+    (fleet.draw, (10,), {"spread": 0.7}, ValueError, "spread must lie in"),
+    (fleet.draw, (10,), {"damping": (0.05, 0.01)}, ValueError, "damping must be \\(low, high\\)"),
+    (fleet.tone_estimates, (fleet.draw(2), [NAN], experiment.MODE1.bpf), {}, ValueError, "tones_hz must contain only finite"),
+    (fleet.fixed_notches, (0, 7400.0, 0.3), {}, ValueError, "n must lie in"),
+    (fleet.evaluate, (fleet.draw(2), {}, [100.0]), {"chunk": 0}, ValueError, "chunk must lie in"),
+    (fleet.margin_loss, ({"stable": np.ones(1, bool), "gm": ONE, "pm": ONE},), {"pm_min_deg": 95.0}, ValueError, "pm_min_deg must lie in"),
     # fxlms
     (fxlms.second_order, (0.7, 0.0), {}, ValueError, "fn_hz must be > 0"),
     (fxlms.plant, (), {"tau": -1.0}, ValueError, "tau must be > 0"),
