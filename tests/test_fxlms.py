@@ -334,6 +334,44 @@ def test_update_first_needs_a_plant_without_direct_term(models):
         fxlms.simulate(Gu, models[1], d, d, 0.1, update_first="yes")
 
 
+
+def _eq28_plain(P, mu, phase=0.3):
+    """The printed entries r11 ... r22 of (13) with the step mu / x^T x of (28),
+    multiplied over one 25-sample period."""
+    c0, c1 = fxlms.two_tap(P, F, T)
+    v = np.cos(2 * np.pi * F * T * np.arange(-2, 25) + phase)
+    Phi = np.eye(2)
+    for k in range(2, 27):
+        g = mu / (v[k] ** 2 + v[k - 1] ** 2)
+        r11 = 1 - g * (c0 * v[k] ** 2 + c1 * v[k] * v[k - 1])
+        r12 = -g * (c0 * v[k] * v[k - 1] + c1 * v[k] * v[k - 2])
+        r21 = -g * (c0 * v[k] * v[k - 1] + c1 * v[k - 1] ** 2)
+        r22 = 1 - g * (c0 * v[k - 1] ** 2 + c1 * v[k - 1] * v[k - 2])
+        Phi = np.array([[r11, r12], [r21, r22]]) @ Phi
+    return np.max(np.abs(np.linalg.eigvals(Phi))) ** (1 / 25)
+
+
+def test_eq28_floquet_radius_equals_the_printed_entries_of_13(models):
+    Gu, _, GA, GB = models
+    for G in (GA, GB):
+        P = fxlms.ratio(Gu, G, F)
+        for mu in (0.05, 0.4, 1.1):
+            got = fxlms.eq28_floquet_radius(P, F, T, mu)
+            assert got == pytest.approx(_eq28_plain(P, mu), rel=1e-12)
+
+
+def test_eq28_case_b_model_13_diverges_below_29_and_below_per_step_limit(models):
+    """Every per-step q2 of case B is inside the unit circle up to 2/max(c0 + c1 alpha)
+    > 1/X of (29), yet the product of the (13) matrices diverges from mu = 1.02 on."""
+    Gu, _, _, GB = models
+    P = fxlms.ratio(Gu, GB, F)
+    assert fxlms.eq28_floquet_radius(P, F, T, 1.0) < 1
+    assert fxlms.eq28_floquet_radius(P, F, T, 1.03) > 1
+    v = np.cos(2 * np.pi * F * T * np.arange(400) + 0.3)
+    q2 = fxlms.q2(v, P, F, T, 1.2 / (v ** 2 + np.r_[1.0, v[:-1]] ** 2))
+    assert np.all(np.abs(q2) < 1) and 1.03 < fxlms.mu_max_normalised(P) < 1.2
+
+
 def test_eq9_floquet_radius_equals_a_direct_run_of_9_and_the_average_for_small_steps():
     P, V, mu = 0.8 * np.exp(0.6j), 0.9, 0.4
     c0, c1 = fxlms.two_tap(P, F, T)

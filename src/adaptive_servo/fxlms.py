@@ -577,6 +577,26 @@ def floquet_radius(Gu, Gu_hat, f_hz, Ts, mu, *, normalised=False, update_sign=-1
                         update_first)
 
 
+def eq28_floquet_radius(P, f_hz, Ts, mu, phase=_FLOQUET_PHASE):
+    """Per-sample spectral radius of the paper's error model (13) with the normalised
+    step of (28), g(k) = mu / x(k)^T x(k), multiplied over one period of a tone.
+
+    The normalised counterpart of ``eq9_floquet_radius``: R(k) = I - g(k) x(k)
+    {c0 x(k) + c1 x(k-1)}^T has the eigenvalues 1 and q2(k) = 1 - mu (c0 + c1 alpha)
+    of (22)-(23); the product over a period decides whether the model (13) itself
+    converges.  The tone's amplitude cancels, so it has none.
+    """
+    mu = positive("mu", mu)
+    c0, c1 = two_tap(P, f_hz, Ts)
+    from fractions import Fraction
+    period = Fraction(float(f_hz) * float(Ts)).limit_denominator(600).denominator
+    v = np.cos(_omega_T(f_hz, Ts) * np.arange(-2, period) + float(phase))
+    Phi = np.eye(2)
+    for k in range(2, period + 2):
+        x, x1 = v[[k, k - 1]], v[[k - 1, k - 2]]
+        Phi = (np.eye(2) - mu / (x @ x) * np.outer(x, c0 * x + c1 * x1)) @ Phi
+    return float(np.max(np.abs(np.linalg.eigvals(Phi))) ** (1.0 / period))
+
 def model_for_ratio(Gu, P, f_hz, Ts):
     """A 2-tap FIR model G^u = g0 + g1 q^-1 with Gu/G^u = P exactly at f_hz.
 
