@@ -121,7 +121,11 @@ class Loop:
         """:class:`Margins` of L: the lowest gain crossover, the phase margin there and
         the gain margin over the phase crossovers above it."""
         L = self.open_loop()
-        return Margins(crossover_hz=hdd.crossover_hz(L, f_min_hz),
-                       phase_margin_deg=hdd.phase_margin_deg(L, f_min_hz),
-                       gain_margin_db=hdd.gain_margin_db(L, f_min_hz),
-                       stable=hdd.closed_loop_stable(L))
+        fc = hdd.crossover_hz(L, f_min_hz)
+        fp = hdd.phase_crossovers_hz(L, f_min_hz)
+        fp = fp[fp > fc]
+        gm = (float(np.min(-20 * np.log10(np.abs(frequency_response(L, fp))))) if fp.size
+              else np.inf)
+        return Margins(crossover_hz=fc,
+                       phase_margin_deg=float(np.degrees(np.angle(-frequency_response(L, fc)))),
+                       gain_margin_db=gm, stable=hdd.closed_loop_stable(L))
