@@ -6,6 +6,7 @@ import inspect
 import numpy as np
 import pytest
 
+from adaptive_servo import ieej
 from adaptive_servo import (estimator, experiment, fleet, fxlms, hdd, lti, notch, paper,
                             plotting, report, theorem)
 from adaptive_servo import bias
@@ -174,6 +175,9 @@ CASES = [
     (fxlms.eq9_floquet_radius, (1.0, 48.0, T2, 0.0), {}, ValueError, "mu must be > 0"),
     (fxlms.eq9_floquet_radius, (1.0, 48.0, T2, 0.1, -1.0), {}, ValueError, "V must be > 0"),
     (fxlms.eq9_mu_limit, (1.0, 48.0, T2), {"lo": 1.0, "hi": 0.5}, ValueError, "hi must exceed lo"),
+    (fxlms.exact_mu_limit_scan, (GU, GB, 48.0, T2), {"lo": 1.0, "hi": 0.5}, ValueError, "hi must exceed lo"),
+    (fxlms.exact_mu_limit_scan, (GU, GB, 48.0, T2), {"points": 1}, ValueError, "points must be an integer >= 2"),
+    (fxlms.floquet_radii, (GU, GB, 48.0, T2, [0.1, -0.1]), {}, ValueError, "mus must be > 0"),
     (fxlms.convergence_map, (GU, GD, 48.0, T2, [0.0], [-1.0]), {}, ValueError, "mu_v2 must contain only step sizes > 0"),
     (fxlms.fit_fir, ([10.0, 20.0], [1.0], 2, T2), {}, ValueError, "H must have the shape of f_hz"),
     (fxlms.fit_fir, ([10.0], [1.0], -1, T2), {}, ValueError, "order must be >= 0"),
@@ -194,6 +198,11 @@ CASES = [
     (bias.noise_alone, (experiment.Scenario(ONE, ([1.0], [1.0]), noise=experiment.NO_NOISE),), {}, ValueError,
      "scenario.noise must have a nonzero"),
     (experiment.estimate, ("drive", [7000.0], ([1.0], [1.0])), {}, ValueError, "loop must be an adaptive_servo.Loop"),
+    (ieej.modes, ("cold",), {}, ValueError, "case must be one of"),
+    (ieej.continuous_plant, ("cold",), {}, ValueError, "case must be one of"),
+    (ieej.vcm_plant, ("RT", -1.0), {}, ValueError, "Ts must be > 0"),
+    (ieej.vcm_controller, (), {"crossover_hz": 2e4}, ValueError, "crossover_hz must lie in"),
+    (ieej.loop, ("cold",), {}, ValueError, "case must be one of"),
     # report
     (report.table, (("a", "b"), [(1.0, 2.0)]), {"formats": (".1f",)}, ValueError, "formats must give one entry per column"),
     (report.Comparison, ("x", "s", 1.0, 1.0, 0.1), {"expect": "perhaps"}, ValueError, "expect must be 'agree' or 'differ'"),
@@ -221,6 +230,7 @@ EXEMPT = {
     "experiment.corrected_from_pes": "takes a Loop and the PES of estimate(); tones_hz checked by tone_responses",
     "report.assert_all": "checks Comparison rows (tested in test_report)",
     "report.record": "writes Comparison rows when the build asks (tested in test_report)",
+    "ieej.benchmark_vcm_controller": "takes no arguments (published matrices)",
     "plotting.use_book_style": "presentation only",
     "plotting.bode_axes": "presentation only",
     "plotting.bode": "presentation only",
@@ -237,7 +247,8 @@ def test_bad_input_raises_a_clear_error(func, args, kwargs, exc, fragment):
 
 
 def _public_functions():
-    for module in (hdd, lti, notch, estimator, theorem, experiment, fleet, fxlms, report, plotting):
+    for module in (hdd, lti, notch, estimator, theorem, experiment, fleet, fxlms, report, plotting,
+                   ieej):
         short = module.__name__.split(".")[-1]
         for name, obj in vars(module).items():
             if name.startswith("_") or not callable(obj) or inspect.isclass(obj) and name != "Comparison":
@@ -258,8 +269,8 @@ def test_every_public_function_has_a_docstring():
     undocumented = []
     for qual in _public_functions():
         module_name, name = qual.split(".")
-        obj = getattr({m.__name__.split(".")[-1]: m for m in (hdd, lti, notch, estimator, theorem, experiment,
-                                                             fleet, fxlms, report, plotting)}[module_name], name)
+        modules = (hdd, lti, notch, estimator, theorem, experiment, fleet, fxlms, report, plotting, ieej)
+        obj = getattr({m.__name__.split(".")[-1]: m for m in modules}[module_name], name)
         if not (obj.__doc__ or "").strip():
             undocumented.append(qual)
     assert not undocumented, f"public functions without a docstring: {undocumented}"
