@@ -400,3 +400,31 @@ def test_eq9_mu_limit_brackets_its_radius_and_exceeds_the_loop_for_p_equal_1(mod
     assert fxlms.eq9_floquet_radius(1.0, F, T, 1.001 * lim, V) > 1
     assert lim == pytest.approx(3.9604, abs=1e-3)          # independent audit a5
     assert lim > 5 * fxlms.exact_mu_limit(Gu, Gu, F, T)
+
+
+def test_exact_mu_limit_scan_finds_the_first_crossing_where_bisection_does_not(models):
+    Gu = models[0]
+    GB = models[3]
+    one = fxlms.exact_mu_limit(Gu, GB, F, T)           # case B: a single crossing
+    assert fxlms.exact_mu_limit_scan(Gu, GB, F, T) == pytest.approx(one, rel=1e-9)
+    # normalised, angle P = 45 deg: the stable set in mu is not an interval
+    G = fxlms.ratio_model(Gu, np.exp(1j * np.radians(45.0)), F, T)
+    first = fxlms.exact_mu_limit_scan(Gu, G, F, T, normalised=True)
+    rho = lambda mu: fxlms.floquet_radius(Gu, G, F, T, mu, normalised=True)
+    assert rho(0.999 * first) < 1 <= rho(1.001 * first)
+    assert all(rho(m) < 1 for m in np.geomspace(1e-3, 0.99 * first, 60))
+    bisected = fxlms.exact_mu_limit(Gu, G, F, T, normalised=True)
+    assert bisected > 1.05 * first and rho(0.99 * bisected) < 1   # a later crossing
+
+
+def test_floquet_radii_equal_floquet_radius_one_by_one(models):
+    Gu, GB = models[0], models[3]
+    mus = np.array([0.05, 0.3, 0.9])
+    for n in (False, True):
+        for uf in (False, True):
+            got = fxlms.floquet_radii(Gu, GB, F, T, mus, normalised=n, update_first=uf)
+            want = [fxlms.floquet_radius(Gu, GB, F, T, m, normalised=n, update_first=uf)
+                    for m in mus]
+            assert got.shape == mus.shape and np.allclose(got, want, rtol=1e-13, atol=0)
+    assert fxlms.floquet_radii(Gu, GB, F, T, [0.9])[0] > 1 > fxlms.floquet_radii(
+        Gu, GB, F, T, [0.3])[0]             # case B's limit 0.8124 lies between

@@ -682,6 +682,51 @@ def eq9_mu_limit(P, f_hz, Ts, V=1.0, lo=1e-5, hi=1e3, iterations=50):
     return float(lo)
 
 
+def floquet_radii(Gu, Gu_hat, f_hz, Ts, mus, *, normalised=False, update_first=False):
+    """:func:`floquet_radius` for many step sizes at once (the tone set up once).
+
+    Returns an array of per-sample radii of the exact loop, one per entry of ``mus``.
+    """
+    mus = positive_array("mus", mus)
+    _check_timing(Gu, update_first)
+    setup = _floquet_tone(Gu, Gu_hat, f_hz, Ts)
+    return np.array([_floquet_rho(setup, float(m), normalised, -1, update_first)
+                     for m in np.ravel(mus)]).reshape(np.shape(mus))
+
+
+def exact_mu_limit_scan(Gu, Gu_hat, f_hz, Ts, *, normalised=False, update_first=False,
+                        lo=1e-3, hi=1e2, points=400, iterations=40):
+    """The first step size at which the exact (Floquet) radius at f_hz reaches 1.
+
+    :func:`exact_mu_limit` bisects between ``lo`` and ``hi`` and so assumes a single
+    crossing; the stable set in mu need not be an interval (a stable window above the
+    first crossing, 're-entry').  Here the radius is evaluated at ``points`` log-spaced
+    step sizes from lo to hi, and the first unstable one is refined by bisection against
+    its stable neighbour.  Returns 0.0 if ``lo`` is unstable, ``hi`` if no grid point
+    is.  An unstable window narrower than the grid spacing (2.9 % by default) can
+    still be missed.
+    """
+    lo, hi = positive("lo", lo), positive("hi", hi)
+    if hi <= lo:
+        raise ValueError(f"hi must exceed lo, got lo={lo:g}, hi={hi:g}")
+    if int(points) != points or points < 2:
+        raise ValueError(f"points must be an integer >= 2, got {points!r}")
+    _check_timing(Gu, update_first)
+    setup = _floquet_tone(Gu, Gu_hat, f_hz, Ts)
+    unstable = lambda mu: _floquet_rho(setup, mu, normalised, -1, update_first) >= 1.0
+    grid = np.geomspace(lo, hi, int(points))
+    bad = next((i for i, mu in enumerate(grid) if unstable(mu)), None)
+    if bad is None:
+        return float(hi)
+    if bad == 0:
+        return 0.0
+    a, b = grid[bad - 1], grid[bad]
+    for _ in range(int(iterations)):
+        mid = np.sqrt(a * b)
+        a, b = (a, mid) if unstable(mid) else (mid, b)
+    return float(a)
+
+
 def convergence_time_s(eps_norm, Ts, level=0.02):
     """Time [s] after which abs(eps) stays at or below ``level`` times its first value."""
     eps_norm = finite_array("eps_norm", eps_norm, ndim=1)
