@@ -23,6 +23,8 @@ parts:
       - file: book/study_lambda_bias
       - file: book/study_drift
       - file: book/study_fxlms_map
+      - file: book/ieej_drive
+      - file: book/your_drive
       - file: book/beyond_summary
   - caption: "Reference"
     chapters:
