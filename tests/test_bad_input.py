@@ -231,6 +231,7 @@ EXEMPT = {
     "report.assert_all": "checks Comparison rows (tested in test_report)",
     "report.record": "writes Comparison rows when the build asks (tested in test_report)",
     "ieej.benchmark_vcm_controller": "takes no arguments (published matrices)",
+    "hdd.paper_loop": "passes its arguments to plant and controller (their cases cover them)",
     "plotting.use_book_style": "presentation only",
     "plotting.bode_axes": "presentation only",
     "plotting.bode": "presentation only",

@@ -56,3 +56,12 @@ def test_loop_rejects_what_is_not_a_siso_discrete_pair(paper_loop):
         Loop(P, C, notches=[np.ones(3)])
     with pytest.raises(ValueError, match=r"of must be one of"):
         paper_loop.response(F, "closed")
+
+
+def test_paper_loop_is_the_loop_of_hdd():
+    nb = notch.design(10050.0, TS, -20.0, 0.3)
+    loop = hdd.paper_loop(notches=[nb])
+    assert np.allclose(loop.response(F), hdd.frequency_response(hdd.open_loop(notches=[nb]), F),
+                       rtol=1e-9)
+    printed = hdd.paper_loop(estimator_model="printed")
+    assert abs(printed.margins().crossover_hz - loop.margins().crossover_hz) > 20.0

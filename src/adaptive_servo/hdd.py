@@ -272,6 +272,16 @@ def _notch_system(b, a, Ts):
     return control.ss(control.tf(b, a, Ts))
 
 
+def paper_loop(modes=DEFAULT_MODES, notches=(), *, Ka=paper.KA, Ts=paper.TS, Td=paper.TD,
+               estimator_gains=paper.ESTIMATOR_GAINS, feedback_gains=paper.FEEDBACK_GAINS,
+               estimator_model="derived"):
+    """Paper 1's drive as a :class:`~adaptive_servo.loop.Loop`: the plant (5)/(2) and the
+    controller (3)/(4) with the gains (62), notches between them."""
+    from .loop import Loop
+    return Loop(plant(modes, Ka, Ts, Td),
+                controller(estimator_gains, feedback_gains, Ka, Ts, Td, estimator_model), notches)
+
+
 def open_loop(modes=DEFAULT_MODES, notches=(), *, Ka=paper.KA, Ts=paper.TS, Td=paper.TD,
               estimator_gains=paper.ESTIMATOR_GAINS, feedback_gains=paper.FEEDBACK_GAINS):
     """Loop gain L(z) = C(z) N(z) P(z), discrete with dt=Ts; S = 1/(1 + L).
