@@ -175,8 +175,8 @@ CASES = [
     (fxlms.eq9_floquet_radius, (1.0, 48.0, T2, 0.0), {}, ValueError, "mu must be > 0"),
     (fxlms.eq9_floquet_radius, (1.0, 48.0, T2, 0.1, -1.0), {}, ValueError, "V must be > 0"),
     (fxlms.eq9_mu_limit, (1.0, 48.0, T2), {"lo": 1.0, "hi": 0.5}, ValueError, "hi must exceed lo"),
-    (fxlms.exact_mu_limit_scan, (GU, GB, 48.0, T2), {"lo": 1.0, "hi": 0.5}, ValueError, "hi must exceed lo"),
-    (fxlms.exact_mu_limit_scan, (GU, GB, 48.0, T2), {"points": 1}, ValueError, "points must be an integer >= 2"),
+    (fxlms.exact_mu_limit, (GU, GB, 48.0, T2), {"points_per_decade": 0}, ValueError,
+     "points_per_decade must be an integer >= 1"),
     (fxlms.floquet_radii, (GU, GB, 48.0, T2, [0.1, -0.1]), {}, ValueError, "mus must be > 0"),
     (fxlms.convergence_map, (GU, GD, 48.0, T2, [0.0], [-1.0]), {}, ValueError, "mu_v2 must contain only step sizes > 0"),
     (fxlms.fit_fir, ([10.0, 20.0], [1.0], 2, T2), {}, ValueError, "H must have the shape of f_hz"),
@@ -240,8 +240,14 @@ EXEMPT = {
 }
 
 
+def _public_name(func):
+    """module.name as a reader calls it: adaptive_servo.fxlms.floquet.x is fxlms.x."""
+    parts = func.__module__.split(".")
+    return f"{parts[1] if len(parts) > 1 else parts[0]}.{func.__name__}"
+
+
 @pytest.mark.parametrize("func, args, kwargs, exc, fragment", CASES,
-                         ids=[f"{c[0].__module__.split('.')[-1]}.{c[0].__name__}-{i}" for i, c in enumerate(CASES)])
+                         ids=[f"{_public_name(c[0])}-{i}" for i, c in enumerate(CASES)])
 def test_bad_input_raises_a_clear_error(func, args, kwargs, exc, fragment):
     with pytest.raises(exc, match=fragment):
         func(*args, **kwargs)
@@ -254,13 +260,15 @@ def _public_functions():
         for name, obj in vars(module).items():
             if name.startswith("_") or not callable(obj) or inspect.isclass(obj) and name != "Comparison":
                 continue
-            if getattr(obj, "__module__", None) != module.__name__ and not (short == "hdd" and name == "frequency_response"):
+            home = getattr(obj, "__module__", None) or ""
+            if home != module.__name__ and not home.startswith(module.__name__ + ".") \
+                    and not (short == "hdd" and name == "frequency_response"):
                 continue
             yield f"{short}.{name}"
 
 
 def test_every_public_function_has_a_bad_input_case_or_a_reason():
-    covered = {f"{c[0].__module__.split('.')[-1]}.{c[0].__name__}" for c in CASES}
+    covered = {_public_name(c[0]) for c in CASES}
     covered |= {"hdd.frequency_response"} if any(c[0] is hdd.frequency_response for c in CASES) else set()
     missing = sorted(set(_public_functions()) - covered - set(EXEMPT))
     assert not missing, f"public functions without a bad-input case: {missing}"

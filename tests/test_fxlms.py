@@ -402,19 +402,25 @@ def test_eq9_mu_limit_brackets_its_radius_and_exceeds_the_loop_for_p_equal_1(mod
     assert lim > 5 * fxlms.exact_mu_limit(Gu, Gu, F, T)
 
 
-def test_exact_mu_limit_scan_finds_the_first_crossing_where_bisection_does_not(models):
+def test_exact_mu_limit_finds_the_first_crossing_where_plain_bisection_does_not(models):
     Gu = models[0]
     GB = models[3]
-    one = fxlms.exact_mu_limit(Gu, GB, F, T)           # case B: a single crossing
-    assert fxlms.exact_mu_limit_scan(Gu, GB, F, T) == pytest.approx(one, rel=1e-9)
+    # case B: a single crossing, found to the bisection's precision
+    one = fxlms.exact_mu_limit(Gu, GB, F, T)
+    rho_B = lambda mu: fxlms.floquet_radius(Gu, GB, F, T, mu)
+    assert rho_B(0.999999 * one) < 1 <= rho_B(1.000001 * one)
     # normalised, angle P = 45 deg: the stable set in mu is not an interval
     G = fxlms.ratio_model(Gu, np.exp(1j * np.radians(45.0)), F, T)
-    first = fxlms.exact_mu_limit_scan(Gu, G, F, T, normalised=True)
+    first = fxlms.exact_mu_limit(Gu, G, F, T, normalised=True)
     rho = lambda mu: fxlms.floquet_radius(Gu, G, F, T, mu, normalised=True)
     assert rho(0.999 * first) < 1 <= rho(1.001 * first)
     assert all(rho(m) < 1 for m in np.geomspace(1e-3, 0.99 * first, 60))
-    bisected = fxlms.exact_mu_limit(Gu, G, F, T, normalised=True)
-    assert bisected > 1.05 * first and rho(0.99 * bisected) < 1   # a later crossing
+    # plain bisection between lo and hi lands on a later crossing
+    lo, hi = 1e-5, 1e3
+    for _ in range(60):
+        mid = np.sqrt(lo * hi)
+        lo, hi = (lo, mid) if rho(mid) >= 1 else (mid, hi)
+    assert lo > 1.05 * first and rho(0.99 * lo) < 1
 
 
 def test_floquet_radii_equal_floquet_radius_one_by_one(models):

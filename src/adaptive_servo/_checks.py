@@ -9,6 +9,11 @@ import math
 import numpy as np
 
 
+class StepSizeWarning(UserWarning):
+    """A step size outside the range where the paper's bound guarantees convergence:
+    Theorem 1's (38) for the LMS estimator, (21) with a perfect model for FXLMS."""
+
+
 def finite(name, value):
     """Return ``value`` as float, or raise if it is not a finite real number."""
     try:

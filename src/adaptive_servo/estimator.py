@@ -13,11 +13,7 @@ import warnings
 import numpy as np
 from numba import njit
 
-from ._checks import below_nyquist, finite, finite_array, in_range, positive
-
-
-class StepSizeWarning(UserWarning):
-    """A step size outside the range where Theorem 1 (38) guarantees convergence."""
+from ._checks import StepSizeWarning, below_nyquist, finite, finite_array, in_range, positive
 
 
 # --- excitation and filters ---------------------------------------------------------

@@ -1,0 +1,116 @@
+"""The paper's convergence conditions (14)-(29): mean (averaged) and absolute."""
+
+import numpy as np
+
+from .._checks import finite_array, positive
+from .models import _omega_T, two_tap
+
+
+def mean_matrix(P, f_hz, Ts, mu, V):
+    """The averaged error matrix of (14): E[eps(k+1)] = E_mat E[eps(k)].
+
+    Entries 1 - mu V^2/2 {c0 + c1 cos wT}, -mu V^2/2 {c0 cos wT + c1 cos 2wT},
+    -mu V^2/2 {c0 cos wT + c1}, with (c0, c1) of P (11)-(12) and V the amplitude of v^.
+    """
+    mu, V = positive("mu", mu), positive("V", V)
+    c0, c1 = two_tap(P, f_hz, Ts)
+    wT = _omega_T(f_hz, Ts)
+    g = mu * V * V / 2
+    c, c2 = np.cos(wT), np.cos(2 * wT)
+    return np.array([[1 - g * (c0 + c1 * c), -g * (c0 * c + c1 * c2)],
+                     [-g * (c0 * c + c1), 1 - g * (c0 + c1 * c)]])
+
+
+def mean_spectral_radius(P, f_hz, Ts, mu, V):
+    """Largest abs(eigenvalue) of the averaged system (14): < 1 means mean convergence."""
+    return float(np.max(np.abs(np.linalg.eigvals(mean_matrix(P, f_hz, Ts, mu, V)))))
+
+
+def characteristic_coefficients(P, f_hz, Ts, mu, V, printed=False):
+    """(a1, a2) of the characteristic equation q^2 + a1 q + a2 = 0 of (14), eq. (15).
+
+    a1 = -2 + mu V^2 X and a2 = 1 - mu V^2 X + (mu^2 V^4 / 4) sin^2(wT) abs(P)^2, using
+    c0 + c1 cos wT = X and c0^2 + 2 c0 c1 cos wT + c1^2 = abs(P)^2.  The printed (15) lacks
+    the factor sin^2(wT) in a2 (``printed=True`` returns that form); (16)-(17) have it.
+    """
+    mu, V = positive("mu", mu), positive("V", V)
+    wT = _omega_T(f_hz, Ts)
+    X = float(np.real(P))
+    s2 = 1.0 if printed else np.sin(wT) ** 2
+    return -2 + mu * V * V * X, 1 - mu * V * V * X + mu**2 * V**4 / 4 * s2 * abs(P) ** 2
+
+
+def mean_condition_exact(P, f_hz, Ts, mu, V):
+    """Jury conditions of the averaged system (14) kept in full, (16) and (17).
+
+    A(-1) > 0 is (16); abs(a2) < 1 gives 0 < mu V^2 X and mu V^2 sin^2(wT)abs(P)^2 / 4 < X.  The
+    paper keeps only mu V^2 X / 2 < 1 (18); this function keeps every term.
+    """
+    a1, a2 = characteristic_coefficients(P, f_hz, Ts, mu, V)
+    return bool(1 + a1 + a2 > 0 and 1 - a1 + a2 > 0 and abs(a2) < 1)
+
+
+def mu_limit_mean_exact(P, f_hz, Ts, V):
+    """Largest mu for which the averaged system (14) is stable (from (16)-(17)), or 0."""
+    V = positive("V", V)
+    X = float(np.real(P))
+    if X <= 0:
+        return 0.0
+    s2P2 = np.sin(_omega_T(f_hz, Ts)) ** 2 * abs(P) ** 2
+    limit = 4 * X / (V * V * s2P2)                     # |a2| < 1
+    disc = X * X - s2P2
+    if disc > 0:                                      # (16) fails between its two roots
+        limit = min(limit, 4 * (X - np.sqrt(disc)) / (V * V * s2P2))
+    return float(limit)
+
+
+def mean_condition(P, mu, V):
+    """The paper's mean-convergence conditions (19)-(20): X = Re P > 0, 0 < mu < 2/(X V^2).
+
+    These drop a term of (17); see :func:`mean_condition_exact` for the full conditions.
+    """
+    mu, V = positive("mu", mu), positive("V", V)
+    X = np.real(P)
+    return bool(X > 0 and 0 < mu < 2 / (X * V * V))
+
+
+def mu_max_mean(P, V):
+    """Upper step-size limit of (20), 2/(X V^2) (inf-free: raises if X <= 0)."""
+    V = positive("V", V)
+    X = float(np.real(P))
+    if X <= 0:
+        raise ValueError(f"Re P must be > 0 for (20) to give a limit, got {X:g}")
+    return 2 / (X * V * V)
+
+
+def absolute_phase_condition(P, f_hz, Ts):
+    """The paper's absolute-convergence phase condition (26): -wT < angle P < wT."""
+    return bool(abs(np.angle(P)) < _omega_T(f_hz, Ts))
+
+
+def mu_max_absolute(P, V):
+    """Upper step-size limit of (27), 1/(2 X V^2)."""
+    return mu_max_mean(P, V) / 4
+
+
+def mu_max_normalised(P):
+    """Upper step-size limit (29) of the normalised algorithm (28), 1/X."""
+    X = float(np.real(P))
+    if X <= 0:
+        raise ValueError(f"Re P must be > 0 for (29) to give a limit, got {X:g}")
+    return 1 / X
+
+
+def q2(v, P, f_hz, Ts, mu):
+    """Non-unit eigenvalue q2 of I - mu x {P x^T} along a filtered reference v (22).
+
+    q2(k) = 1 - mu [c0 (v_k^2 + v_{k-1}^2) + c1 (v_k v_{k-1} + v_{k-1} v_{k-2})], k >= 2.
+    The paper calls q1 = 1 and q2 'singular values'; they are the eigenvalues of the
+    rank-one update.  For the normalised algorithm pass mu / (v_k^2 + v_{k-1}^2).
+    """
+    v = finite_array("v", v, ndim=1)
+    c0, c1 = two_tap(P, f_hz, Ts)
+    mu = np.asarray(mu, float)
+    if mu.ndim:
+        mu = mu[2:]
+    return 1 - mu * (c0 * (v[2:] ** 2 + v[1:-1] ** 2) + c1 * (v[2:] * v[1:-1] + v[1:-1] * v[:-2]))

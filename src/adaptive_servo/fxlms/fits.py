@@ -1,0 +1,52 @@
+"""Fitting a compensator to tracked frequency-response points (section 4.2)."""
+
+import numpy as np
+
+from .. import notch
+from .models import _omega_T
+
+
+def fit_fir(f_hz, H, order, Ts):
+    """Least-squares FIR h_0..h_order with sum h_m e^{-j m w T} ~ H(f) (complex LS)."""
+    wT = _omega_T(f_hz, Ts)
+    order = int(order)
+    if order < 0:
+        raise ValueError(f"order must be >= 0, got {order}")
+    if np.shape(H) != np.shape(wT):
+        raise ValueError(f"H must have the shape of f_hz {np.shape(wT)}, got {np.shape(H)}")
+    E = np.exp(-1j * np.outer(wT, np.arange(order + 1)))
+    A = np.vstack([E.real, E.imag])
+    rhs = np.concatenate([np.real(H), np.imag(H)])
+    h, *_ = np.linalg.lstsq(A, rhs, rcond=None)
+    return h
+
+
+def fit_iir(f_hz, H, nb, na, Ts, iterations=10):
+    """IIR B(z^-1)/A(z^-1) fitted to H(f) by iterated linearised least squares.
+
+    Levy's linearisation B - H A ~ 0 with a[0] = 1, re-weighted by 1/abs(A) (Steiglitz-
+    McBride style).  Returns (b, a) in powers of z^-1.
+    """
+    wT = _omega_T(f_hz, Ts)
+    H = np.asarray(H, complex)
+    if int(nb) < 0 or int(na) < 0:
+        raise ValueError(f"nb and na must be integers >= 0, got nb={nb!r}, na={na!r}")
+    if H.shape != np.shape(wT):
+        raise ValueError(f"H must have the shape of f_hz {np.shape(wT)}, got {H.shape}")
+    Eb = np.exp(-1j * np.outer(wT, np.arange(nb + 1)))
+    Ea = np.exp(-1j * np.outer(wT, np.arange(1, na + 1)))
+    weight = np.ones_like(wT)
+    for _ in range(int(iterations)):
+        M = np.hstack([Eb, -H[:, None] * Ea]) * weight[:, None]
+        rhs = H * weight
+        sol, *_ = np.linalg.lstsq(np.vstack([M.real, M.imag]),
+                                  np.concatenate([rhs.real, rhs.imag]), rcond=None)
+        b, a = sol[: nb + 1], np.concatenate([[1.0], sol[nb + 1:]])
+        weight = 1 / np.abs(np.polyval(a[::-1], np.exp(-1j * wT)))
+    return b, a
+
+
+def response(b, a, f_hz, Ts):
+    """Frequency response of (b, a) in powers of z^-1 at f_hz (below Nyquist)."""
+    _omega_T(f_hz, Ts)
+    return notch.response(b, a, f_hz, Ts)

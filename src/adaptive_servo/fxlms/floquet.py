@@ -1,0 +1,215 @@
+"""Exact stability of the FXLMS loop for a tone: the one-period transition matrix
+(Floquet / monodromy) of the taps and the plant state, and the step-size limits from it."""
+
+from fractions import Fraction
+
+import numpy as np
+from numba import njit
+
+from .._checks import finite_array, positive, positive_array
+from ..lti import frequency_response, ss_arrays
+from .models import _omega_T, two_tap
+from .simulation import _check_timing
+
+
+@njit(cache=True)
+def _transition_kernel(Au, Bu, Cu, Du, d, v, mu, normalised, sign, update_first=False):
+    """Product M(n-1) ... M(1) of :func:`transition_matrix`, by explicit small loops
+    (the matrices are 4 x 4 or 5 x 5, where a BLAS call costs more than the work)."""
+    nu = Au.shape[0]
+    m = 2 + nu
+    Phi = np.eye(m)
+    M = np.zeros((m, m))
+    nxt = np.empty((m, m))
+    for i in range(nu):
+        for j in range(nu):
+            M[2 + i, 2 + j] = Au[i, j]
+    for k in range(1, d.size):
+        x0, x1 = v[k], v[k - 1]
+        g = mu / (x0 * x0 + x1 * x1) if normalised else mu
+        sg = sign * g
+        M[0, 0] = 1.0 + sg * Du * x0 * d[k]
+        M[0, 1] = sg * Du * x0 * d[k - 1]
+        M[1, 0] = sg * Du * x1 * d[k]
+        M[1, 1] = 1.0 + sg * Du * x1 * d[k - 1]
+        for j in range(nu):
+            M[0, 2 + j] = sg * x0 * Cu[j]
+            M[1, 2 + j] = sg * x1 * Cu[j]
+            M[2 + j, 0] = Bu[j] * d[k]
+            M[2 + j, 1] = Bu[j] * d[k - 1]
+        if update_first:          # u(k) = W(k+1)^T xi adds s g (xi^T x) Bu Cu to Au (Du = 0)
+            c = sg * (d[k] * x0 + d[k - 1] * x1)
+            for i in range(nu):
+                for j in range(nu):
+                    M[2 + i, 2 + j] = Au[i, j] + c * Bu[i] * Cu[j]
+        for i in range(m):
+            for j in range(m):
+                acc = 0.0
+                for r in range(m):
+                    acc += M[i, r] * Phi[r, j]
+                nxt[i, j] = acc
+        Phi, nxt = nxt, Phi
+    return Phi
+
+
+def transition_matrix(Gu, d, v, mu, *, normalised=False, update_sign=-1, update_first=False):
+    """Exact one-pass transition of the homogeneous FXLMS loop along given d and v.
+
+    With z = [W^, Gu state], one sample maps z(k+1) = M(k) z(k),
+    M(k) = [[I + s g x Du xi^T, s g x Cu], [Bu xi^T, Au]] with xi = [d_k, d_{k-1}],
+    x = [v_k, v_{k-1}], g = mu (or mu / x^T x).  Over one period of a periodic
+    reference the product's spectral radius decides stability exactly (Floquet), no
+    averaging involved.  ``d`` and ``v`` must include one sample before the window.
+    With ``update_first`` (Du = 0) the lower-right block is Au + s g (xi^T x) Bu Cu.
+    Compiled (numba); the plain matrix-product loop is the oracle in the tests.
+    """
+    d = finite_array("d", d, ndim=1)
+    v = finite_array("v", v, ndim=1)
+    if v.shape != d.shape:
+        raise ValueError(f"v must have the shape of d {d.shape}, got {v.shape}")
+    mu = positive("mu", mu)
+    _check_timing(Gu, update_first)
+    Au, Bu, Cu, Du = ss_arrays(Gu)
+    return _transition_kernel(Au, Bu, Cu, Du, d, v, mu, bool(normalised), float(update_sign),
+                              bool(update_first))
+
+
+_FLOQUET_PHASE = 0.3
+"""Reference phase [rad] of the tone behind the Floquet radius, shared by
+:func:`floquet_radius`, :func:`exact_mu_limit` and :func:`convergence_map`."""
+
+
+def _floquet_tone(Gu, Gu_hat, f_hz, Ts, phase=_FLOQUET_PHASE):
+    """What the Floquet radius of a tone needs and does not depend on mu: the plant
+    arrays, one period of d and v (with one sample before it), and the period."""
+    period = _tone_period(f_hz, Ts)
+    k = np.arange(-1, period)
+    d = np.cos(2 * np.pi * f_hz * Ts * k + phase)
+    G = frequency_response(Gu_hat, f_hz)
+    v = np.abs(G) * np.cos(2 * np.pi * f_hz * Ts * k + phase + np.angle(G))
+    return ss_arrays(Gu), d, v, period
+
+
+def _floquet_rho(tone_setup, mu, normalised, update_sign, update_first=False):
+    (Au, Bu, Cu, Du), d, v, period = tone_setup
+    Phi = _transition_kernel(Au, Bu, Cu, Du, d, v, mu, bool(normalised), float(update_sign),
+                             bool(update_first))
+    return float(np.max(np.abs(np.linalg.eigvals(Phi))) ** (1.0 / period))
+
+
+def floquet_radius(Gu, Gu_hat, f_hz, Ts, mu, *, normalised=False, update_sign=-1,
+                   update_first=False, phase=_FLOQUET_PHASE):
+    """Per-sample spectral radius of the exact FXLMS loop for a tone at f_hz.
+
+    Requires f_hz Ts rational with a period of at most 600 samples; the reference and
+    its filtered version are taken in steady state.  < 1 means the adaptation
+    converges (exactly, for the noise-free tone), > 1 that it diverges.
+    """
+    mu = positive("mu", mu)
+    _check_timing(Gu, update_first)
+    return _floquet_rho(_floquet_tone(Gu, Gu_hat, f_hz, Ts, phase), mu, normalised, update_sign,
+                        update_first)
+
+
+def floquet_radii(Gu, Gu_hat, f_hz, Ts, mus, *, normalised=False, update_first=False):
+    """:func:`floquet_radius` for many step sizes at once (the tone set up once).
+
+    Returns an array of per-sample radii of the exact loop, one per entry of ``mus``.
+    """
+    mus = positive_array("mus", mus)
+    _check_timing(Gu, update_first)
+    setup = _floquet_tone(Gu, Gu_hat, f_hz, Ts)
+    return np.array([_floquet_rho(setup, float(m), normalised, -1, update_first)
+                     for m in np.ravel(mus)]).reshape(np.shape(mus))
+
+
+def _tone_period(f_hz, Ts):
+    """Samples in one period of a tone at f_hz (f_hz Ts rational, period <= 600)."""
+    _omega_T(f_hz, Ts)
+    return Fraction(float(f_hz) * float(Ts)).limit_denominator(600).denominator
+
+
+def _first_unstable(unstable, lo, hi, points_per_decade, iterations):
+    """First step size in [lo, hi] where ``unstable`` holds: a log scan, then bisection
+    against the stable neighbour.  Returns 0.0 if lo is unstable, hi if no point is.
+
+    The stable set in mu need not be an interval (a stable window above the first
+    crossing, 're-entry', occurs for the normalised algorithm near 45 deg), so plain
+    bisection between lo and hi can return a later crossing; an unstable window
+    narrower than the scan's spacing can still be missed.
+    """
+    lo, hi = positive("lo", lo), positive("hi", hi)
+    if hi <= lo:
+        raise ValueError(f"hi must exceed lo, got lo={lo:g}, hi={hi:g}")
+    if int(points_per_decade) != points_per_decade or points_per_decade < 1:
+        raise ValueError(f"points_per_decade must be an integer >= 1, got {points_per_decade!r}")
+    grid = np.geomspace(lo, hi, max(2, int(np.ceil(np.log10(hi / lo) * points_per_decade)) + 1))
+    bad = next((i for i, mu in enumerate(grid) if unstable(mu)), None)
+    if bad is None:
+        return float(hi)
+    if bad == 0:
+        return 0.0
+    a, b = grid[bad - 1], grid[bad]
+    for _ in range(int(iterations)):
+        mid = np.sqrt(a * b)
+        a, b = (a, mid) if unstable(mid) else (mid, b)
+    return float(a)
+
+
+def exact_mu_limit(Gu, Gu_hat, f_hz, Ts, *, normalised=False, update_first=False, lo=1e-5,
+                   hi=1e3, points_per_decade=50, iterations=50):
+    """The first step size at which the exact (Floquet) radius at f_hz reaches 1.
+
+    Scanned in log mu (``points_per_decade``, spacing 4.7 % by default) and refined by
+    bisection at the first unstable point (see :func:`_first_unstable`).  Returns 0.0
+    if even ``lo`` is unstable, ``hi`` if no step up to ``hi`` is.  Units of mu are
+    those of :func:`~adaptive_servo.fxlms.simulate` (normalised or not).
+    """
+    _check_timing(Gu, update_first)
+    setup = _floquet_tone(Gu, Gu_hat, f_hz, Ts)
+    return _first_unstable(lambda mu: _floquet_rho(setup, mu, normalised, -1, update_first) >= 1.0,
+                           lo, hi, points_per_decade, iterations)
+
+
+def _model13_radius(P, f_hz, Ts, mu, V, normalised, phase):
+    """Per-sample radius of the paper's per-sample matrices (13) over one tone period:
+    R(k) = I - g(k) x(k) {c0 x(k) + c1 x(k-1)}^T, g = mu or mu / x^T x (28)."""
+    c0, c1 = two_tap(P, f_hz, Ts)
+    period = _tone_period(f_hz, Ts)
+    v = V * np.cos(_omega_T(f_hz, Ts) * np.arange(-2, period) + float(phase))
+    Phi = np.eye(2)
+    for k in range(2, period + 2):
+        x, x1 = v[[k, k - 1]], v[[k - 1, k - 2]]
+        g = mu / (x @ x) if normalised else mu
+        Phi = (np.eye(2) - g * np.outer(x, c0 * x + c1 * x1)) @ Phi
+    return float(np.max(np.abs(np.linalg.eigvals(Phi))) ** (1.0 / period))
+
+
+def eq9_floquet_radius(P, f_hz, Ts, mu, V=1.0, phase=_FLOQUET_PHASE):
+    """Per-sample spectral radius of the paper's error model (9)-(10), not averaged.
+
+    eps(k+1) = [I - mu x(k) p(k)^T] eps(k) with p(k) = c0 x(k) + c1 x(k-1), (c0, c1) of
+    P by (10)-(12), x(k) = [v_k, v_{k-1}] of a tone of amplitude V: the per-sample
+    matrices of (13), multiplied over one period (Floquet).  P acts on x while eps is
+    held (the step from (8) to (9)), so unlike :func:`floquet_radius` the plant has no
+    memory; unlike the averaged (14) the variation within a period is kept.
+    """
+    return _model13_radius(P, f_hz, Ts, positive("mu", mu), positive("V", V), False, phase)
+
+
+def eq28_floquet_radius(P, f_hz, Ts, mu, phase=_FLOQUET_PHASE):
+    """Per-sample spectral radius of the paper's error model (13) with the normalised
+    step of (28), g(k) = mu / x(k)^T x(k), multiplied over one period of a tone.
+
+    The normalised counterpart of :func:`eq9_floquet_radius`: R(k) has the eigenvalues
+    1 and q2(k) = 1 - mu (c0 + c1 alpha) of (22)-(23); the product over a period
+    decides whether the model (13) itself converges.  The tone's amplitude cancels.
+    """
+    return _model13_radius(P, f_hz, Ts, positive("mu", mu), 1.0, True, phase)
+
+
+def eq9_mu_limit(P, f_hz, Ts, V=1.0, lo=1e-5, hi=1e3, points_per_decade=50, iterations=50):
+    """First mu with :func:`eq9_floquet_radius` at 1 (scanned as :func:`exact_mu_limit`):
+    the step-size limit of (9)-(10) without averaging."""
+    return _first_unstable(lambda mu: eq9_floquet_radius(P, f_hz, Ts, mu, V) >= 1.0,
+                           lo, hi, points_per_decade, iterations)

@@ -1,0 +1,59 @@
+"""Convergence maps: FXLMS simulated over a grid of angle P and step size, with the
+exact Floquet radius at every grid point."""
+
+import warnings
+
+import numpy as np
+from scipy import signal
+
+from .._checks import StepSizeWarning, finite_array
+from ..lti import frequency_response
+from .floquet import _floquet_rho, _floquet_tone
+from .models import ideal_compensator, model_for_ratio, ratio_model
+from .signals import tone
+from .simulation import classify, simulate
+
+
+def convergence_map(Gu, Gd, f_hz, Ts, phases_deg, mu_v2, *, magnitude=1.0, seeds=8,
+                    n=2000, start=200, normalised=False, update_first=False):
+    """Simulate FXLMS over a grid of angle P (deg) and mu V^2, several seeds each.
+
+    Each seed draws the disturbance phase and the direction of the initial error
+    (abs(eps(0)) = 1).  Returns a dict with 'cls' (n_phase, n_mu, seeds) classes,
+    'stats', the grid, 'V' and the exact per-sample Floquet radius 'rho' (n_phase, n_mu).
+    For ``normalised=True`` the step size axis is mu itself (28) rather than mu V^2.
+    """
+    phases = finite_array("phases_deg", phases_deg, ndim=1)
+    mus = finite_array("mu_v2", mu_v2, ndim=1)
+    if np.any(mus <= 0):
+        raise ValueError("mu_v2 must contain only step sizes > 0")
+    if int(seeds) < 1:
+        raise ValueError(f"seeds must be an integer >= 1, got {seeds!r}")
+    rng = np.random.default_rng(0)
+    W = np.array(ideal_compensator(Gu, Gd, f_hz, Ts))
+    V = float(magnitude and abs(frequency_response(Gu, f_hz)) / magnitude)
+    mu_sim = mus if normalised else mus / V**2        # the step sizes simulate() takes
+    rows_d, rows_v, rows_w0 = [], [], []             # one signal per (angle, seed)
+    rho = np.empty((phases.size, mus.size))
+    for i, ang in enumerate(phases):
+        P = magnitude * np.exp(1j * np.radians(ang))
+        g = model_for_ratio(Gu, P, f_hz, Ts)
+        setup = _floquet_tone(Gu, ratio_model(Gu, P, f_hz, Ts), f_hz, Ts)
+        rho[i] = [_floquet_rho(setup, mu, normalised, -1, update_first) for mu in mu_sim]
+        for _ in range(seeds):
+            d = tone(f_hz, Ts, n, phase=rng.uniform(0, 2 * np.pi))
+            rows_d.append(d)
+            rows_v.append(signal.lfilter(g, [1.0], d))
+            ang0 = rng.uniform(0, 2 * np.pi)
+            rows_w0.append(W - np.array([np.cos(ang0), np.sin(ang0)]))
+    # every signal runs with every step size: run (signal j, mu m) is j * n_mu + m
+    index = np.repeat(np.arange(len(rows_d)), mus.size)
+    with warnings.catch_warnings():       # a map crosses the bounds on purpose
+        warnings.simplefilter("ignore", StepSizeWarning)
+        res = simulate(Gu, Gd, np.array(rows_d), np.array(rows_v), np.tile(mu_sim, len(rows_d)),
+                       w_init=np.repeat(rows_w0, mus.size, axis=0), w_true=W, start=start,
+                       normalised=normalised, update_first=update_first, keep=False,
+                       signal_index=index)
+    stats = res["stats"].reshape(phases.size, seeds, mus.size, 4).transpose(0, 2, 1, 3)
+    return {"cls": classify(stats), "stats": stats, "phases_deg": phases, "mu_v2": mus,
+            "V": V, "rho": rho, "W": W}

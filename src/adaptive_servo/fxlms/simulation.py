@@ -1,0 +1,249 @@
+"""FXLMS (5) and normalised FXLMS (28) with the plant, in one compiled loop.
+
+Sign convention of this book (the paper's (5) and (8) disagree by a sign): see the
+package docstring.  Two update timings are causal for a plant without direct term
+(:data:`TIMINGS`).
+"""
+
+import warnings
+
+import numpy as np
+from numba import njit
+
+from .._checks import StepSizeWarning, finite_array, in_range, positive, positive_array
+from ..lti import ss_arrays
+from .models import disturbance_output
+
+
+TIMINGS = {False: "u(k) = W(k)ᵀξ(k), then update", True: "update, then u(k) = W(k+1)ᵀξ(k)"}
+"""The two causal update timings (``update_first`` False/True) and how the book labels them."""
+
+
+def _check_timing(Gu, update_first):
+    if update_first not in (False, True):
+        raise ValueError(f"update_first must be True or False, got {update_first!r}")
+    if update_first and ss_arrays(Gu)[3] != 0:
+        raise ValueError("update_first=True needs a plant Gu without direct term (D = 0): "
+                         f"got D = {ss_arrays(Gu)[3]:g}, so u(k) would depend on itself")
+
+
+@njit(cache=True)
+def _fxlms_kernel(Au, Bu, Cu, Du, d, v, yd, sig, ysig, mu, w_init, w_true, start, sign,
+                  normalised, update_first, every, out_w, out_y, stats):
+    """One pass per run b: u = W^T [d_k, d_{k-1}], y = Gu u + yd, W += sign g x y, with
+    d and v from row sig[b] and yd from row ysig[b] (runs may share their signals).
+    With ``update_first`` (only for Du = 0) y(k) is read first, W updated, and then
+    u(k) = W(k+1)^T xi(k) applied.
+
+    stats[b] = (final abs(eps), max abs(eps), largest one-step relative growth of abs(eps) after
+    start while abs(eps) > 1e-9 abs(eps_0), sum y^2 after start).
+    """
+    batch = sig.size
+    n = d.shape[1]
+    nu = Au.shape[0]
+    n_out = out_w.shape[1]
+    xu = np.empty(nu)
+    xn = np.empty(nu)
+    for b in range(batch):
+        for i in range(nu):
+            xu[i] = 0.0
+        w0 = w_init[b, 0]
+        w1 = w_init[b, 1]
+        d_prev = 0.0
+        v_prev = 0.0
+        e0 = w_true[b, 0] - w0
+        e1 = w_true[b, 1] - w1
+        norm = np.sqrt(e0 * e0 + e1 * e1)
+        floor = 1e-9 * norm      # below this |eps| is rounding noise, its growth meaningless
+        max_norm = norm
+        growth = -np.inf
+        energy = 0.0
+        j = 0
+        s = sig[b]
+        sy = ysig[b]
+        for k in range(n):
+            dk = d[s, k]
+            vk = v[s, k]
+            u = w0 * dk + w1 * d_prev
+            y = yd[sy, k] if update_first else Du * u + yd[sy, k]
+            for i in range(nu):
+                y += Cu[i] * xu[i]
+            if k >= start:
+                g = mu[b]
+                if normalised:
+                    g = g / (vk * vk + v_prev * v_prev + 1e-300)
+                w0 += sign * g * vk * y
+                w1 += sign * g * v_prev * y
+                e0 = w_true[b, 0] - w0
+                e1 = w_true[b, 1] - w1
+                new_norm = np.sqrt(e0 * e0 + e1 * e1)
+                if norm > floor:
+                    r = new_norm / norm - 1.0
+                    if r > growth:
+                        growth = r
+                norm = new_norm
+                if norm > max_norm:
+                    max_norm = norm
+                energy += y * y
+            if update_first:
+                u = w0 * dk + w1 * d_prev
+            for i in range(nu):
+                acc = Bu[i] * u
+                for m in range(nu):
+                    acc += Au[i, m] * xu[m]
+                xn[i] = acc
+            for i in range(nu):
+                xu[i] = xn[i]
+            d_prev = dk
+            v_prev = vk
+            if (k + 1) % every == 0 and j < n_out:
+                out_w[b, j, 0] = w0
+                out_w[b, j, 1] = w1
+                out_y[b, j] = y
+                j += 1
+        stats[b, 0] = norm
+        stats[b, 1] = max_norm
+        stats[b, 2] = growth
+        stats[b, 3] = energy
+
+
+def simulate(Gu, Gd, d, v, mu, *, w_init=(0.0, 0.0), w_true=(0.0, 0.0), start=0,
+             normalised=False, update_sign=-1, update_first=False, noise=None, every=1,
+             keep=True, signal_index=None):
+    """Run FXLMS (5) or normalised FXLMS (28) on the plant (1) with u = W^T xi.
+
+    Parameters
+    ----------
+    Gu, Gd : discrete ``control.StateSpace``
+        Plant from u and from d to y (same dt).
+    d : array (n,) or (batch, n)
+        Measured disturbance (the reference xi of Fig. 1).
+    v : array like ``d``
+        The reference filtered by G^u, v = G^u d (computed once, outside the loop).
+    mu : float or array (batch,)
+        Step size(s), > 0.
+    w_init, w_true : (2,) or (batch, 2)
+        Initial taps and the taps W of (4) against which eps = W - W^ is measured.
+    start : int
+        Adaptation starts at this sample (let the filters reach steady state first).
+    update_sign : -1 or +1
+        -1 is this book's convention (see the module docstring); +1 the printed one.
+    update_first : bool
+        Update timing.  False (the book's default): u(k) = W^(k)^T xi(k), then the
+        update with y(k).  True: y(k) is read, W^(k+1) computed, and u(k) = W^(k+1)^T xi(k)
+        applied.  Both are causal because the ZOH plant has no direct term (Du = 0,
+        checked); the paper's equations do not fix the choice (see :data:`TIMINGS`).
+    noise : array like ``d`` or None
+        Added to y (measurement noise).
+    every : int
+        Keep every ``every``-th sample of the trajectories.
+    keep : bool
+        If False, return only the final taps and the statistics.
+    signal_index : int array (runs,), optional
+        Run b uses row ``signal_index[b]`` of ``d`` and ``v``, so that many runs (step
+        sizes, initial taps) share one reference without copies; ``mu``, ``w_init``,
+        ``w_true`` and ``noise`` then count runs.  Default: one run per row.
+
+    Returns
+    -------
+    dict with 'w' (..., n_out, 2), 'y' (..., n_out), 'w_final' (..., 2) and 'stats'
+    (..., 4): final abs(eps), max abs(eps), largest one-step relative growth of abs(eps),
+    sum of y^2 after ``start``.
+    """
+    d = finite_array("d", d, ndim=(1, 2))
+    v = finite_array("v", v, ndim=(1, 2))
+    if v.shape != d.shape:
+        raise ValueError(f"v must have the shape of d {d.shape}, got {v.shape}")
+    single = d.ndim == 1 and signal_index is None
+    d2, v2 = np.atleast_2d(d), np.atleast_2d(v)
+    n_signals, n = d2.shape
+    if signal_index is None:
+        sig = np.arange(n_signals)
+    else:
+        sig = np.asarray(signal_index)
+        if (sig.ndim != 1 or sig.dtype.kind not in "iu" or sig.size == 0
+                or sig.min() < 0 or sig.max() >= n_signals):
+            raise ValueError(f"signal_index must be a 1-D integer array with entries in "
+                             f"[0, {n_signals - 1}], got {signal_index!r}")
+    batch = sig.size
+    mu_arr = np.broadcast_to(positive_array("mu", mu), (batch,)).copy()
+    if update_sign not in (-1, 1):
+        raise ValueError(f"update_sign must be -1 or +1, got {update_sign!r}")
+    _check_timing(Gu, update_first)
+    every = int(every)
+    if every < 1:
+        raise ValueError(f"every must be an integer >= 1, got {every!r}")
+    if not np.isclose(float(Gu.dt), float(Gd.dt)):
+        raise ValueError(f"Gu and Gd must share one sampling period, got {Gu.dt} and {Gd.dt}")
+    # (21): with a perfect model (P = 1) the mean converges only for mu V^2 < 2, and the
+    # normalised update (28) only for mu < 2 (29 with X = 1, doubled); beyond, no bound holds.
+    V2 = np.max(v2 * v2, axis=1)[sig]
+    excess = mu_arr >= 2.0 if normalised else mu_arr * V2 >= 2.0
+    if np.any(excess):
+        warnings.warn(f"{int(excess.sum())} run(s) have a step size beyond (21) even for a perfect "
+                      "model (mu V^2 >= 2, or mu >= 2 normalised); expect divergence",
+                      StepSizeWarning, stacklevel=2)
+    yd = disturbance_output(Gd, d2)
+    ysig = sig
+    if noise is not None:
+        noise = finite_array("noise", noise, ndim=(1, 2))
+        want = d.shape if signal_index is None else (batch, n)
+        if noise.shape != want:
+            raise ValueError(f"noise must have the shape of d (one row per run) {want}, "
+                             f"got {noise.shape}")
+        yd = yd[sig] + np.atleast_2d(noise)       # noise is per run: one yd row each
+        ysig = np.arange(batch)
+    w0 = np.ascontiguousarray(np.broadcast_to(np.asarray(w_init, float), (batch, 2)))
+    wt = np.ascontiguousarray(np.broadcast_to(np.asarray(w_true, float), (batch, 2)))
+    Au, Bu, Cu, Du = ss_arrays(Gu)
+    n_out = n // every if keep else 0
+    out_w = np.empty((batch, n_out, 2))
+    out_y = np.empty((batch, n_out))
+    stats = np.empty((batch, 4))
+    with np.errstate(over="ignore", invalid="ignore"):
+        _fxlms_kernel(Au, Bu, Cu, Du, np.ascontiguousarray(d2), np.ascontiguousarray(v2),
+                      np.ascontiguousarray(yd), sig.astype(np.int64), ysig.astype(np.int64),
+                      mu_arr, w0, wt, int(start), float(update_sign), bool(normalised),
+                      bool(update_first), every, out_w, out_y, stats)
+    w_final = out_w[:, -1, :] if n_out else None
+    result = {"w": out_w, "y": out_y, "stats": stats, "w_final": w_final}
+    if single:
+        result = {k: (None if val is None else val[0]) for k, val in result.items()}
+    return result
+
+
+def convergence_time_s(eps_norm, Ts, level=0.02):
+    """Time [s] after which abs(eps) stays at or below ``level`` times its first value."""
+    eps_norm = finite_array("eps_norm", eps_norm, ndim=1)
+    level = in_range("level", level, 0.0, 1.0, low_open=True, high_open=True)
+    above = np.nonzero(eps_norm > level * eps_norm[0])[0]
+    return (above[-1] + 1) * positive("Ts", Ts) if above.size else 0.0
+
+
+def growth_steps(eps_norm, tol=1e-3, floor=1e-6):
+    """Number of samples at which abs(eps) grew by more than ``tol`` (relative), counting
+    only while abs(eps) is above ``floor`` (below it, rounding noise)."""
+    eps_norm = finite_array("eps_norm", eps_norm, ndim=1)
+    tol = in_range("tol", tol, 0.0, np.inf)
+    rel = np.diff(eps_norm) / eps_norm[:-1]
+    return int(np.sum((rel > tol) & (eps_norm[:-1] > floor)))
+
+
+CONVERGES_MONOTONICALLY, CONVERGES_WITH_GROWTH, UNDECIDED, DIVERGES = 0, 1, 2, 3
+"""Classes of a simulated run used by :func:`convergence_map`."""
+
+
+def classify(stats, growth_tol=1e-3, converged=0.1):
+    """Class of each run from :func:`simulate` statistics, relative to abs(eps(0)) = 1.
+
+    Converged: final abs(eps) < ``converged``; monotone if no step grew abs(eps) by more than
+    ``growth_tol`` (relative).  Diverged: final abs(eps) > 1 or not finite.  Otherwise
+    undecided (too slow to tell within the record).
+    """
+    final, growth = stats[..., 0], stats[..., 2]
+    out = np.full(final.shape, UNDECIDED)
+    conv = np.isfinite(final) & (final < converged)
+    out[conv & (growth <= growth_tol)] = CONVERGES_MONOTONICALLY
+    out[conv & (growth > growth_tol)] = CONVERGES_WITH_GROWTH
+    out[~np.isfinite(final) | (final > 1.0)] = DIVERGES
+    return out
