@@ -84,14 +84,17 @@ def mathjax_done(drv):
         "return window.__mj;")
 
 
-def screenshot(drv, path, height):
-    """Full-page PNG: the DevTools capture beyond the viewport, at the page's own height."""
-    import base64
-    width = drv.execute_script("return document.documentElement.scrollWidth")
-    shot = drv.execute_cdp_cmd("Page.captureScreenshot", {
-        "format": "png", "captureBeyondViewport": True,
-        "clip": {"x": 0, "y": 0, "width": width, "height": min(height, 30000), "scale": 1}})
-    path.write_bytes(base64.b64decode(shot["data"]))
+def screenshot(drv, path, height, width=1280, chunk=15000):
+    """Full-page PNG: the window is made as tall as the page (Chrome's capture beyond
+    the viewport shifted wide pages sideways), in chunks for very long pages."""
+    parts = max(1, -(-height // chunk))
+    for i in range(parts):
+        h = min(chunk, height - i * chunk)
+        drv.set_window_size(width, h + 140)          # + the browser's own chrome
+        drv.execute_script(f"window.scrollTo(0, {i * chunk})")
+        name = path if parts == 1 else path.with_name(f"{path.stem}_{i + 1}{path.suffix}")
+        drv.save_screenshot(str(name))
+    drv.set_window_size(width, 1600)
 
 
 def main():

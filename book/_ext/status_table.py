@@ -149,8 +149,8 @@ def _table(app, fromdoc):
            f"{agree} reproduced, {differ} differ with the cause shown, {failed} failing. "
            f"<strong>{len(findings)} findings of this book</strong>: {f_ok} hold, "
            f"{len(findings) - f_ok} outside their asserted range.</p>"]
-    head = ("<table class=\"table book-table\"><thead><tr><th>paper item</th>"
-            "<th>checked quantities</th><th>reproduced</th><th>differ, explained</th><th>fail</th>"
+    head = ("<table class=\"table book-table status-table\"><thead><tr><th>item</th>"
+            "<th>checked quantities</th><th>repr.</th><th>differ</th><th>fail</th>"
             "<th>status</th></tr></thead><tbody>")
     for paper, chapters in by_paper.items():
         out.append(f"<h3>{html.escape(paper)}</h3>" + head)
@@ -165,7 +165,7 @@ def _table(app, fromdoc):
         out.append("</tbody></table>")
     if findings:
         out.append("<h3>Findings of this book (Part III and beyond the print)</h3>"
-                   "<table class=\"table book-table\"><thead><tr><th>finding</th>"
+                   "<table class=\"table book-table status-table\"><thead><tr><th>finding</th>"
                    "<th>value</th><th>asserted range</th><th>verdict</th></tr></thead><tbody>")
         last = None
         for link, r in findings:
