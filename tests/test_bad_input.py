@@ -231,6 +231,7 @@ EXEMPT = {
     "report.assert_all": "checks Comparison rows (tested in test_report)",
     "report.record": "writes Comparison rows when the build asks (tested in test_report)",
     "ieej.benchmark_vcm_controller": "takes no arguments (published matrices)",
+    "bias.estimate_hz": "takes a Scenario (its lambda* from experiment.expected_autocorrelation)",
     "hdd.paper_loop": "passes its arguments to plant and controller (their cases cover them)",
     "plotting.use_book_style": "presentation only",
     "plotting.bode_axes": "presentation only",
@@ -255,7 +256,7 @@ def test_bad_input_raises_a_clear_error(func, args, kwargs, exc, fragment):
 
 def _public_functions():
     for module in (hdd, lti, notch, estimator, theorem, experiment, fleet, fxlms, report, plotting,
-                   ieej):
+                   ieej, bias):
         short = module.__name__.split(".")[-1]
         for name, obj in vars(module).items():
             if name.startswith("_") or not callable(obj) or inspect.isclass(obj) and name != "Comparison":
@@ -278,7 +279,8 @@ def test_every_public_function_has_a_docstring():
     undocumented = []
     for qual in _public_functions():
         module_name, name = qual.split(".")
-        modules = (hdd, lti, notch, estimator, theorem, experiment, fleet, fxlms, report, plotting, ieej)
+        modules = (hdd, lti, notch, estimator, theorem, experiment, fleet, fxlms, report, plotting, ieej,
+                   bias)
         obj = getattr({m.__name__.split(".")[-1]: m for m in modules}[module_name], name)
         if not (obj.__doc__ or "").strip():
             undocumented.append(qual)
