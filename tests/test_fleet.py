@@ -96,3 +96,13 @@ def test_margin_loss_thresholds():
          "pm": np.array([31.0, 40.0, 29.9, 40.0])}
     assert list(fleet.margin_loss(r)) == [False, True, True, True]
     assert list(fleet.margin_loss(r, gm_min_db=2.0, pm_min_deg=25.0)) == [False, False, False, True]
+
+
+def test_batched_expm_equals_scipy():
+    import scipy.linalg
+    rng = np.random.default_rng(5)
+    M = rng.standard_normal((20, 7, 7)) * np.linspace(0.01, 4.0, 20)[:, None, None]
+    E = fleet._expm(M)
+    for i in range(20):
+        ref = scipy.linalg.expm(M[i])
+        assert np.max(np.abs(E[i] - ref)) < 1e-12 * max(1.0, np.max(np.abs(ref)))

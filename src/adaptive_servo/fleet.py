@@ -10,7 +10,6 @@ of the assembled closed-loop matrices, batched.
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg
 
 from . import hdd, notch, paper
 from ._checks import finite, finite_array, in_range
@@ -94,12 +93,31 @@ def _continuous_actuator(f1_hz, f2_hz, xi1, xi2, Ka):
     return A, Bv
 
 
+def _expm(M, order=18):
+    """Matrix exponential of a batch of small matrices (n, m, m), vectorised.
+
+    Scaling and squaring: M / 2^s has norm <= 1/2, where the Taylor series of the given
+    order is exact to below double precision (0.5^19 / 19! ~ 2e-23), then s squarings.
+    """
+    norm = np.max(np.abs(M).sum(axis=-1), axis=-1).max(initial=0.0)
+    s = max(0, int(np.ceil(np.log2(norm / 0.5)))) if norm > 0.5 else 0
+    X = M / 2.0**s
+    E = np.broadcast_to(np.eye(M.shape[-1]), M.shape).copy()
+    term = E.copy()
+    for k in range(1, order + 1):
+        term = term @ X / k
+        E += term
+    for _ in range(s):
+        E = E @ E
+    return E
+
+
 def _zoh_pairs(A, Bv, tau):
     n, m = A.shape[0], A.shape[1]
     M = np.zeros((n, m + 1, m + 1))
     M[:, :m, :m] = A * tau
     M[:, :m, m] = Bv * tau
-    E = scipy.linalg.expm(M)
+    E = _expm(M)
     return E[:, :m, :m], E[:, :m, m]
 
 
