@@ -203,6 +203,7 @@ CASES = [
     (ieej.vcm_plant, ("RT", -1.0), {}, ValueError, "Ts must be > 0"),
     (ieej.vcm_controller, (), {"crossover_hz": 2e4}, ValueError, "crossover_hz must lie in"),
     (ieej.loop, ("cold",), {}, ValueError, "case must be one of"),
+    (fxlms.classify, ([0.1, 0.2], [0.0]), {}, ValueError, "final_error and max_growth must have one shape"),
     # report
     (report.table, (("a", "b"), [(1.0, 2.0)]), {"formats": (".1f",)}, ValueError, "formats must give one entry per column"),
     (report.Comparison, ("x", "s", 1.0, 1.0, 0.1), {"expect": "perhaps"}, ValueError, "expect must be 'agree' or 'differ'"),
@@ -216,7 +217,6 @@ EXEMPT = {
     "lti.ss_arrays": "converts a control system",
     "fxlms.tf_coefficients": "converts a control system",
     "fxlms.ideal_filter": "takes control systems; raises for an unstable inverse (tested in test_fxlms)",
-    "fxlms.classify": "takes statistics returned by simulate",
     "experiment.printed_bpf": "takes a dictionary of printed constants from paper.py",
     "experiment.noise_to_pes": "takes a Noise record and a Generator; used by simulate",
     "experiment.tone_amplitudes": "takes a Scenario",

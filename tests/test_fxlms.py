@@ -93,7 +93,7 @@ def test_simulation_follows_error_dynamics_9_for_small_steps(models):
     d = fxlms.tone(F, T, n)
     v = fxlms.filtered_reference(GB, d)
     sim = fxlms.simulate(Gu, Gd, d, v, mu, w_true=W, start=start)
-    eps_sim = W - sim["w"][:, :]
+    eps_sim = W - sim.w[:, :]
     P = fxlms.ratio(Gu, GB, F)
     c0, c1 = fxlms.two_tap(P, F, T)
     eps = W.copy()
@@ -126,7 +126,7 @@ def test_kernel_matches_plain_python_loop(models):
         w = w - 0.05 * np.array([v[k], v[k - 1] if k else 0.0]) * y
         x = A @ x + B * u
         ws.append(w.copy())
-    assert np.max(np.abs(got["w"] - np.array(ws))) < 1e-12
+    assert np.max(np.abs(got.w - np.array(ws))) < 1e-12
 
 
 def test_batch_equals_single(models):
@@ -137,7 +137,7 @@ def test_batch_equals_single(models):
     batch = fxlms.simulate(Gu, Gd, np.vstack([d, d]), v, mus)
     for i in range(2):
         single = fxlms.simulate(Gu, Gd, d, v[i], mus[i])
-        assert np.max(np.abs(batch["w"][i] - single["w"])) < 1e-12
+        assert np.max(np.abs(batch.w[i] - single.w)) < 1e-12
 
 
 @pytest.mark.parametrize("with_noise", [False, True])
@@ -152,8 +152,10 @@ def test_shared_signals_equal_explicit_copies(models, with_noise):
     noise = 0.01 * np.random.default_rng(3).standard_normal((5, 700)) if with_noise else None
     shared = fxlms.simulate(Gu, Gd, d, v, mus, w_init=w_init, noise=noise, signal_index=index)
     copied = fxlms.simulate(Gu, Gd, d[index], v[index], mus, w_init=w_init, noise=noise)
-    assert shared["w"].shape == (5, 700, 2)
-    assert np.array_equal(shared["w"], copied["w"]) and np.array_equal(shared["stats"], copied["stats"])
+    assert shared.w.shape == (5, 700, 2)
+    assert np.array_equal(shared.w, copied.w)
+    for field in ("final_error", "max_error", "max_growth", "energy"):
+        assert np.array_equal(getattr(shared, field), getattr(copied, field))
 
 
 def test_printed_sign_diverges_and_ours_converges(models):
@@ -163,7 +165,7 @@ def test_printed_sign_diverges_and_ours_converges(models):
     v = fxlms.filtered_reference(GB, d)
     ours = fxlms.simulate(Gu, Gd, d, v, 0.3, w_true=W, start=300, keep=False)
     printed = fxlms.simulate(Gu, Gd, d, v, 0.3, w_true=W, start=300, keep=False, update_sign=+1)
-    assert ours["stats"][0] < 1e-6 and not printed["stats"][0] < 1e3
+    assert ours.final_error < 1e-6 and not printed.final_error < 1e3
 
 
 def test_floquet_radius_separates_converging_and_diverging_runs(models):
@@ -173,7 +175,7 @@ def test_floquet_radius_separates_converging_and_diverging_runs(models):
     v = fxlms.filtered_reference(GA, d)
     for mu in (0.1, 0.4):
         rho = fxlms.floquet_radius(Gu, GA, F, T, mu)
-        final = fxlms.simulate(Gu, Gd, d, v, mu, w_true=W, start=600, keep=False)["stats"][0]
+        final = fxlms.simulate(Gu, Gd, d, v, mu, w_true=W, start=600, keep=False).final_error
         assert (rho < 1) == (final < 1e-3)
 
 
@@ -287,7 +289,7 @@ def test_update_first_timing_matches_plain_loop_and_its_transition_matrix(models
         w = w - 0.05 * np.array([v[k], v[k - 1] if k else 0.0]) * y
         x = A @ x + B * (w[0] * d[k] + w[1] * (d[k - 1] if k else 0.0))
         ws.append(w.copy())
-    assert np.max(np.abs(got["w"] - np.array(ws))) < 1e-12
+    assert np.max(np.abs(got.w - np.array(ws))) < 1e-12
     # without disturbance output the taps and plant state evolve by the transition matrix
     Phi = fxlms.transition_matrix(Gu, d[99:300], v[99:300], 0.05, update_first=True)
     plain = fxlms.transition_matrix(Gu, d[99:300], v[99:300], 0.05)
@@ -296,8 +298,8 @@ def test_update_first_timing_matches_plain_loop_and_its_transition_matrix(models
     run = fxlms.simulate(Gu, zero, d[:300], v[:300], 0.05, w_init=(0.1, -0.2), update_first=True,
                          start=0)
     # z(k) = [taps before update k, plant state x(k)]; the window maps z(100) to z(300)
-    z = np.concatenate([run["w"][99], _plant_state(Gu, d, run["w"], 100)])
-    z_end = np.concatenate([run["w"][299], _plant_state(Gu, d, run["w"], 300)])
+    z = np.concatenate([run.w[99], _plant_state(Gu, d, run.w, 100)])
+    z_end = np.concatenate([run.w[299], _plant_state(Gu, d, run.w, 300)])
     assert np.allclose(Phi @ z, z_end, rtol=1e-9, atol=1e-12)
 
 

@@ -31,10 +31,10 @@ from .conditions import (absolute_phase_condition, characteristic_coefficients, 
 from .fits import fit_fir, fit_iir, response
 from .floquet import (_FLOQUET_PHASE, eq9_floquet_radius, eq9_mu_limit, eq28_floquet_radius,
                       exact_mu_limit, floquet_radii, floquet_radius, transition_matrix)
-from .maps import convergence_map
+from .maps import ConvergenceMap, convergence_map
 from .models import (disturbance_output, filter_model, filtered_reference, ideal_compensator,
                      ideal_filter, model_for_ratio, phase_ratio_deg, plant, ratio, ratio_model,
                      second_order, tf_coefficients, two_tap)
 from .signals import chirp, tone
 from .simulation import (CONVERGES_MONOTONICALLY, CONVERGES_WITH_GROWTH, DIVERGES, TIMINGS,
-                         UNDECIDED, classify, convergence_time_s, growth_steps, simulate)
+                         UNDECIDED, Run, classify, convergence_time_s, growth_steps, simulate)

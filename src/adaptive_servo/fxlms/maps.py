@@ -2,6 +2,7 @@
 exact Floquet radius at every grid point."""
 
 import warnings
+from dataclasses import dataclass
 
 import numpy as np
 from scipy import signal
@@ -14,13 +15,36 @@ from .signals import tone
 from .simulation import classify, simulate
 
 
+@dataclass(frozen=True)
+class ConvergenceMap:
+    """Result of :func:`convergence_map`, on the grid (phases_deg, mu_v2).
+
+    ``classes``, ``final_error``, ``max_error``, ``max_growth`` and ``energy`` have shape
+    (n_phase, n_mu, seeds) (see :class:`~adaptive_servo.fxlms.simulation.Run` and
+    :func:`~adaptive_servo.fxlms.simulation.classify`); ``rho`` (n_phase, n_mu) is the
+    exact per-sample Floquet radius; ``V`` the amplitude of the filtered reference and
+    ``W`` the true taps of (4).
+    """
+
+    classes: np.ndarray
+    final_error: np.ndarray
+    max_error: np.ndarray
+    max_growth: np.ndarray
+    energy: np.ndarray
+    rho: np.ndarray
+    phases_deg: np.ndarray
+    mu_v2: np.ndarray
+    V: float
+    W: np.ndarray
+
+
 def convergence_map(Gu, Gd, f_hz, Ts, phases_deg, mu_v2, *, magnitude=1.0, seeds=8,
                     n=2000, start=200, normalised=False, update_first=False):
     """Simulate FXLMS over a grid of angle P (deg) and mu V^2, several seeds each.
 
     Each seed draws the disturbance phase and the direction of the initial error
-    (abs(eps(0)) = 1).  Returns a dict with 'cls' (n_phase, n_mu, seeds) classes,
-    'stats', the grid, 'V' and the exact per-sample Floquet radius 'rho' (n_phase, n_mu).
+    (abs(eps(0)) = 1).  Returns a :class:`ConvergenceMap` (classes and statistics per
+    grid point and seed, the exact per-sample Floquet radius per grid point).
     For ``normalised=True`` the step size axis is mu itself (28) rather than mu V^2.
     """
     phases = finite_array("phases_deg", phases_deg, ndim=1)
@@ -54,6 +78,8 @@ def convergence_map(Gu, Gd, f_hz, Ts, phases_deg, mu_v2, *, magnitude=1.0, seeds
                        w_init=np.repeat(rows_w0, mus.size, axis=0), w_true=W, start=start,
                        normalised=normalised, update_first=update_first, keep=False,
                        signal_index=index)
-    stats = res["stats"].reshape(phases.size, seeds, mus.size, 4).transpose(0, 2, 1, 3)
-    return {"cls": classify(stats), "stats": stats, "phases_deg": phases, "mu_v2": mus,
-            "V": V, "rho": rho, "W": W}
+    grid = lambda a: a.reshape(phases.size, seeds, mus.size).transpose(0, 2, 1)
+    final, growth = grid(res.final_error), grid(res.max_growth)
+    return ConvergenceMap(classes=classify(final, growth), final_error=final,
+                          max_error=grid(res.max_error), max_growth=growth,
+                          energy=grid(res.energy), rho=rho, phases_deg=phases, mu_v2=mus, V=V, W=W)

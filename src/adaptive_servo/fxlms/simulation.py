@@ -6,6 +6,7 @@ package docstring.  Two update timings are causal for a plant without direct ter
 """
 
 import warnings
+from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
@@ -13,6 +14,31 @@ from numba import njit
 from .._checks import StepSizeWarning, finite_array, in_range, positive, positive_array
 from ..lti import ss_arrays
 from .models import disturbance_output
+
+
+@dataclass(frozen=True)
+class Run:
+    """Result of :func:`simulate`: trajectories and per-run statistics.
+
+    ``w`` (..., n_out, 2) taps and ``y`` (..., n_out) plant output, every ``every``-th
+    sample (empty with ``keep=False``); per run: ``final_error`` and ``max_error``
+    (abs(eps) = abs(W - W^) at the end and its largest value), ``max_growth`` (largest
+    one-step relative growth of abs(eps) after ``start``, while abs(eps) is above 1e-9 of
+    its first value) and ``energy`` (sum of y^2 after ``start``).  A single run has
+    scalar statistics; a batch has one per run.
+    """
+
+    w: np.ndarray
+    y: np.ndarray
+    final_error: np.ndarray
+    max_error: np.ndarray
+    max_growth: np.ndarray
+    energy: np.ndarray
+
+    @property
+    def w_final(self):
+        """Taps after the last kept sample (None when nothing was kept)."""
+        return self.w[..., -1, :] if self.w.shape[-2] else None
 
 
 TIMINGS = {False: "u(k) = W(k)ᵀξ(k), then update", True: "update, then u(k) = W(k+1)ᵀξ(k)"}
@@ -146,9 +172,8 @@ def simulate(Gu, Gd, d, v, mu, *, w_init=(0.0, 0.0), w_true=(0.0, 0.0), start=0,
 
     Returns
     -------
-    dict with 'w' (..., n_out, 2), 'y' (..., n_out), 'w_final' (..., 2) and 'stats'
-    (..., 4): final abs(eps), max abs(eps), largest one-step relative growth of abs(eps),
-    sum of y^2 after ``start``.
+    :class:`Run` (trajectories, final and largest abs(eps), largest one-step growth of
+    abs(eps), energy of y after ``start``).
     """
     d = finite_array("d", d, ndim=(1, 2))
     v = finite_array("v", v, ndim=(1, 2))
@@ -205,11 +230,9 @@ def simulate(Gu, Gd, d, v, mu, *, w_init=(0.0, 0.0), w_true=(0.0, 0.0), start=0,
                       np.ascontiguousarray(yd), sig.astype(np.int64), ysig.astype(np.int64),
                       mu_arr, w0, wt, int(start), float(update_sign), bool(normalised),
                       bool(update_first), every, out_w, out_y, stats)
-    w_final = out_w[:, -1, :] if n_out else None
-    result = {"w": out_w, "y": out_y, "stats": stats, "w_final": w_final}
-    if single:
-        result = {k: (None if val is None else val[0]) for k, val in result.items()}
-    return result
+    pick = (lambda a: a[0]) if single else (lambda a: a)
+    return Run(w=pick(out_w), y=pick(out_y), final_error=pick(stats[:, 0]),
+               max_error=pick(stats[:, 1]), max_growth=pick(stats[:, 2]), energy=pick(stats[:, 3]))
 
 
 def convergence_time_s(eps_norm, Ts, level=0.02):
@@ -233,14 +256,17 @@ CONVERGES_MONOTONICALLY, CONVERGES_WITH_GROWTH, UNDECIDED, DIVERGES = 0, 1, 2, 3
 """Classes of a simulated run used by :func:`convergence_map`."""
 
 
-def classify(stats, growth_tol=1e-3, converged=0.1):
-    """Class of each run from :func:`simulate` statistics, relative to abs(eps(0)) = 1.
+def classify(final_error, max_growth, growth_tol=1e-3, converged=0.1):
+    """Class of each run from its :class:`Run` statistics, relative to abs(eps(0)) = 1.
 
     Converged: final abs(eps) < ``converged``; monotone if no step grew abs(eps) by more than
     ``growth_tol`` (relative).  Diverged: final abs(eps) > 1 or not finite.  Otherwise
     undecided (too slow to tell within the record).
     """
-    final, growth = stats[..., 0], stats[..., 2]
+    final, growth = np.asarray(final_error, float), np.asarray(max_growth, float)
+    if final.shape != growth.shape:
+        raise ValueError(f"final_error and max_growth must have one shape, got {final.shape} "
+                         f"and {growth.shape}")
     out = np.full(final.shape, UNDECIDED)
     conv = np.isfinite(final) & (final < converged)
     out[conv & (growth <= growth_tol)] = CONVERGES_MONOTONICALLY
