@@ -62,3 +62,12 @@ def test_estimate_rejects_bad_input():
         experiment.estimate(loop, tones, bpf, noise=2.0)
     with pytest.raises(ValueError, match=r"settle must lie in \[0, 10000\]"):
         experiment.estimate(loop, tones, bpf, settle=-1)
+
+
+def test_a_mode_outside_the_tone_grid_is_flagged():
+    loop = modal_loop(5000.0, 0.02)
+    bpf = estimator.bandpass(5000.0, 0.6, TS)
+    inside = experiment.estimate(loop, np.arange(4700.0, 5301.0, 50.0), bpf)
+    above = experiment.estimate(loop, np.arange(4000.0, 4601.0, 50.0), bpf)
+    assert inside.corrected_interior and abs(inside.corrected_hz / 5000.0 - 1) < 0.005
+    assert not above.corrected_interior and above.corrected_hz == 4600.0

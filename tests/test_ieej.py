@@ -48,3 +48,14 @@ def test_bad_input():
         ieej.modes("cold")
     with pytest.raises(ValueError, match="crossover_hz must lie in"):
         ieej.vcm_controller(crossover_hz=20000.0)
+
+
+def test_mode_gains_replace_the_published_ones():
+    gains = list(ieej.MODE_GAIN)
+    gains[1] = -gains[1]
+    f = 2j * np.pi * 5300.0
+    a = control.evalfr(ieej.continuous_plant("RT"), f)
+    b = control.evalfr(ieej.continuous_plant("RT", mode_gains=gains), f)
+    assert abs(a - b) > 0.5 * abs(a)
+    with pytest.raises(ValueError, match="mode_gains must hold 16 finite values"):
+        ieej.continuous_plant("RT", mode_gains=[1.0])

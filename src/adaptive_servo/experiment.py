@@ -433,12 +433,15 @@ class Estimate:
     ``lms_hz``: the paper's estimate, the time average of lambda over the second half of
     the LMS run, as a frequency (22); ``lambda_star_hz``: R(1)/R(0) of the band-passed
     PES (21); ``corrected_hz``: the peak of the plant recovered with the loop's own
-    controller and notches (closed-loop bias removed).
+    controller and notches (closed-loop bias removed); ``corrected_interior`` is False
+    when that peak lies on the first or last tone, so the mode may be outside the grid
+    and ``corrected_hz`` is only the grid's edge.
     """
 
     lms_hz: float
     lambda_star_hz: float
     corrected_hz: float
+    corrected_interior: bool
     mu: float
     excitation: np.ndarray
     pes: np.ndarray
@@ -455,21 +458,23 @@ def settle_samples(loop, n):
     return int(np.clip(k, 200, max(200, n // 4)))
 
 
-def corrected_from_pes(loop, pes, tones_hz, amplitude=1.0, start=0):
+def corrected_from_pes(loop, pes, tones_hz, amplitude=1.0, start=0, with_interior=False):
     """Resonance frequency from the PES of a tone experiment, with the loop undone.
 
     The record (starting at sample ``start`` of the excitation) is fitted tone by tone,
     T = -P S; the plant follows with the loop's own controller and notches,
     P = -T/(1 + C N T); the rigid body is divided out (abs(w^2 P)) and the peak over the
     tone grid refined by a parabola in log magnitude.  The tone grid must straddle the
-    peak.  Units of ``pes`` are the plant's output units.
+    peak.  Units of ``pes`` are the plant's output units.  With ``with_interior`` the
+    result is (frequency, interior), interior False for a peak on the grid's edge.
     """
     tones = finite_array("tones_hz", tones_hz, ndim=1)
     Ts = loop.Ts
     T = tone_responses(pes, tones, Ts, amplitude) * np.exp(-2j * np.pi * tones * Ts * start)
     CN = loop.response(tones, "controller") * loop.response(tones, "notches")
     mode = np.abs(open_loop_from_closed(T, CN)) * (2 * np.pi * tones) ** 2
-    return float(parabolic_peak(tones, np.log(mode))[0])
+    peak, interior = parabolic_peak(tones, np.log(mode))
+    return (float(peak), bool(interior)) if with_interior else float(peak)
 
 
 def estimate(loop, tones_hz, bpf, *, n=20000, seed=0, amplitude=1.0, noise=None, mu=None,
@@ -506,8 +511,10 @@ def estimate(loop, tones_hz, bpf, *, n=20000, seed=0, amplitude=1.0, noise=None,
     x = filtered[settle:]
     mu = DEFAULT_MU_FRACTION * estimator.theorem1_step_limit(x) if mu is None else positive("mu", mu)
     lam = estimator.lms(x, mu)
+    corrected, interior = corrected_from_pes(loop, pes[settle:], tones_hz, amplitude, settle,
+                                             with_interior=True)
     return Estimate(
         lms_hz=float(estimator.frequency_hz(np.mean(lam[lam.size // 2:]), Ts)),
         lambda_star_hz=float(estimator.frequency_hz(estimator.lambda_star(x), Ts)),
-        corrected_hz=corrected_from_pes(loop, pes[settle:], tones_hz, amplitude, settle),
-        mu=float(mu), excitation=ext, pes=pes, filtered=filtered, lam=lam, settle=settle)
+        corrected_hz=corrected, corrected_interior=interior, mu=float(mu), excitation=ext,
+        pes=pes, filtered=filtered, lam=lam, settle=settle)

@@ -54,15 +54,19 @@ def modes(case="RT"):
                  for f, z, k in zip(MODE_HZ[1:], MODE_DAMPING[1:], MODE_GAIN[1:]))
 
 
-def continuous_plant(case="RT"):
+def continuous_plant(case="RT", mode_gains=None):
     """VCM plant Kp sum_i kappa_i/(s^2 + 2 zeta_i w_i s + w_i^2) as a StateSpace
-    (states: position and velocity of each modal coordinate)."""
+    (states: position and velocity of each modal coordinate); ``mode_gains`` replaces
+    the kappa_i (default :data:`MODE_GAIN`)."""
     f_factor, z_factor = _case(case)
     n = len(MODE_HZ)
+    gains = MODE_GAIN if mode_gains is None else tuple(mode_gains)
+    if len(gains) != n or not np.all(np.isfinite(gains)):
+        raise ValueError(f"mode_gains must hold {n} finite values, got {mode_gains!r}")
     A = np.zeros((2 * n, 2 * n))
     B = np.zeros((2 * n, 1))
     C = np.zeros((1, 2 * n))
-    for i, (f, z, k) in enumerate(zip(MODE_HZ, MODE_DAMPING, MODE_GAIN)):
+    for i, (f, z, k) in enumerate(zip(MODE_HZ, MODE_DAMPING, gains)):
         w = 2 * np.pi * f * f_factor
         A[2 * i:2 * i + 2, 2 * i:2 * i + 2] = [[0.0, 1.0], [-w * w, -2 * z * z_factor * w]]
         B[2 * i + 1, 0] = k * KP
@@ -70,10 +74,10 @@ def continuous_plant(case="RT"):
     return control.ss(A, B, C, [[0.0]])
 
 
-def vcm_plant(case="RT", Ts=TS):
+def vcm_plant(case="RT", Ts=TS, mode_gains=None):
     """The VCM plant sampled with a zero-order hold at Ts (no computation delay: the
     benchmark drives its continuous plant from the controller output directly)."""
-    return control.c2d(continuous_plant(case), positive("Ts", Ts), "zoh")
+    return control.c2d(continuous_plant(case, mode_gains), positive("Ts", Ts), "zoh")
 
 
 def benchmark_vcm_controller():
