@@ -16,7 +16,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 PAPERS = sorted((ROOT.parent / "shared" / "papers").glob("0*.txt"))
 
 NUMBER = re.compile(r"(?<![\w.^_])[-+−]?\d+(?:,\d{3})*(?:\.\d+)?(?:[eE][-+−]?\d+)?")
-UNIT_AFTER = re.compile(r"^\s*(°|deg\b|dB\b|%|Hz\b|kHz\b|ms\b|µs\b|us\b|s\b|x\b|×|times\b|samples\b)")
+UNIT_AFTER = re.compile(r"^\s*(°|deg\b|dB\b|%|Hz\b|kHz\b|ms\b|µs\b|us\b|s\b|×|times\b|samples\b)")
 REFERENCE = re.compile(
     r"\b(Figs?\.|Figures?|[Ee]qs?\.|[Ee]quations?|Tables?|[Ss]ections?|Part|Theorem|Chapter|"
     r"Exercise|Case|case|[Mm]ode|cases|modes)\s*"
@@ -38,10 +38,23 @@ def paper_numbers(paths=PAPERS):
     return {normalise(t) for t in re.findall(r"\d+(?:,\d{3})*(?:\.\d+)?", text)}
 
 
+UNITS = r"(°|deg|dB|%|kHz|Hz|ms|µs|us|s)(?![A-Za-z])"   # Korean text may follow a unit
+SINGLE_WITH_UNIT = re.compile(r"(?<![\w.,])([1-9])\s?" + UNITS)
+
+
+def paper_single_digits(paths=PAPERS):
+    """(digit, unit) pairs the papers print as a lone digit with a unit ("7 kHz", "1Hz")."""
+    text = "".join(p.read_text() for p in paths)
+    return {(m.group(1), m.group(2)) for m in SINGLE_WITH_UNIT.finditer(text)}
+
+
 def normalise(token):
     t = token.lstrip("+-−").replace(",", "")
     t = re.split(r"[eE]", t)[0]
     return t
+
+
+PAPER_SINGLE_DIGITS = paper_single_digits()
 
 
 def strip(text):
@@ -52,19 +65,28 @@ def strip(text):
     return text
 
 
-def typed_numbers(text, allowed):
+def typed_numbers(text, allowed, declared=frozenset()):
     """Numbers in ``text`` (Markdown) that are neither glued, the papers' own, nor small
-    counts: a list of (token, context)."""
+    counts: a list of (token, context).  ``declared`` holds the chapter's declared
+    numbers (which may be single digits with a unit)."""
     s = strip(text)
     found = []
     for m in NUMBER.finditer(s):
         token = m.group(0)
         value = normalise(token)
+        single = re.fullmatch(r"\d", value) is not None
+        unit = UNIT_AFTER.match(s[m.end():])
+        if single and (value == "0" or not unit):
+            continue            # "two-tap", indices, exponents, 0 dB or 0°: not results
+        if single and unit.group(1) == "dB" and token.startswith(("-", "−")) and value == "3":
+            continue            # the -3 dB of a bandwidth's definition
+        if single and value not in declared:
+            if (value, unit.group(1)) not in PAPER_SINGLE_DIGITS:
+                context = s[max(0, m.start() - 30):m.end() + 30].replace("\n", " ")
+                found.append((token, context.strip()))
+            continue            # a lone digit with a unit is a result unless the papers print it
         if value in allowed:
             continue
-        single = re.fullmatch(r"\d", value) is not None
-        if single and not UNIT_AFTER.match(s[m.end():]):
-            continue                              # "two-tap", indices, exponents: not results
         context = s[max(0, m.start() - 30):m.end() + 30].replace("\n", " ")
         found.append((token, context.strip()))
     return found
@@ -81,6 +103,7 @@ def markdown_sources(nb_path):
             yield i, fig["caption"]
 
 
-def chapter_report(nb_path, allowed):
+def chapter_report(nb_path, allowed, declared=frozenset()):
     """[(cell index, token, context)] of one chapter."""
-    return [(i, tok, ctx) for i, text in markdown_sources(nb_path) for tok, ctx in typed_numbers(text, allowed)]
+    return [(i, tok, ctx) for i, text in markdown_sources(nb_path)
+            for tok, ctx in typed_numbers(text, allowed | set(declared), declared)]

@@ -38,8 +38,6 @@ CASES = [
     (hdd.open_loop, (), {"notches": [([1.0, NAN, 1.0], [1.0, 0.0, 0.5])]}, ValueError, "notch b must contain only finite"),
     (hdd.open_loop, (), {"notches": [([1.0, 0.0, 1.0], [0.0, 0.0, 0.5])]}, ValueError, "notch a\\[0\\] must be nonzero"),
     (hdd.excitation_to_pes, (), {"Td": 1.0}, ValueError, "Td must lie in"),
-    (hdd.frequency_response, (hdd.actuator(), 100.0), {}, ValueError, "sys must be discrete"),
-    (hdd.frequency_response, (L, NAN), {}, ValueError, "f_hz must contain only finite"),
     (hdd.crossover_hz, (hdd.actuator(),), {}, ValueError, "sys must be discrete"),
     (hdd.phase_margin_deg, (hdd.actuator(),), {}, ValueError, "sys must be discrete"),
     (hdd.phase_crossovers_hz, (hdd.actuator(),), {}, ValueError, "sys must be discrete"),
@@ -54,7 +52,12 @@ CASES = [
     (hdd.fit_gain_and_delay, (1270.0, NAN), {}, ValueError, "target_pm_deg must be finite"),
     (hdd.subresonant_gain, (0.0,), {}, ValueError, "f_hz must be > 0"),
     # lti
-    (lti.frequency_response, (L, [1.0, np.inf]), {}, ValueError, "f_hz must contain only finite"),
+    (lti.response_hz, (L, [1.0, np.inf]), {}, ValueError, "f_hz must contain only finite"),
+    (lti.response_hz, (hdd.actuator(), 100.0), {}, ValueError, "sys must be discrete"),
+    (lti.filter_response, ([1.0], [1.0], 2e4, TS), {}, ValueError, "f_hz must lie in"),
+    (lti.filter_response, ([1.0], [0.0, 1.0], 100.0, TS), {}, ValueError, "a\\[0\\] must be nonzero"),
+    (lti.filter_response, (np.ones((2, 3)), np.ones((3, 3)), 100.0, TS), {}, ValueError,
+     "the same batch shape"),
     (lti.zoh, (hdd.actuator(), -1.0), {}, ValueError, "Ts must be > 0"),
     (lti.simulate, (L, [1.0, np.nan]), {}, ValueError, "u must contain only finite"),
     (lti.simulate, (hdd.actuator(), np.ones(4)), {}, ValueError, "sys must be discrete"),
@@ -67,7 +70,7 @@ CASES = [
     (notch.design, (7400.0, TS, 5.0, 0.3), {}, ValueError, "depth_db must be < 0 dB"),
     (notch.from_lambda, (1.5, TS, -20.0, 0.3), {}, ValueError, "lam must lie in \\(-1, 1\\)"),
     (notch.xi_from_coefficients, (-0.5, 1.5), {}, ValueError, "beta2 must lie in"),
-    (notch.response, ([1.0, NAN], [1.0], 100.0, TS), {}, ValueError, "b must contain only finite"),
+    (lti.filter_response, ([1.0, NAN], [1.0], 100.0, TS), {}, ValueError, "b must contain only finite"),
     (notch.phase_loss_deg, ([1.0], [1.0], 100.0, 0.0), {}, ValueError, "Ts must be > 0"),
     (notch.width_hz, ([1.0], [1.0], TS, NAN), {}, ValueError, "level_db must be finite"),
     (notch.band_edges_hz, (7400.0, TS, -20.0, 0.3, -30.0), {}, ValueError, "level_db must lie in"),
@@ -79,7 +82,7 @@ CASES = [
     (estimator.excitation, ([7000.0], -TS, 10), {}, ValueError, "Ts must be > 0"),
     (estimator.bandpass_gain, (7800.0, 1.2, TS), {}, ValueError, "r must lie in \\(0, 1\\)"),
     (estimator.bandpass, (12000.0, 0.6, TS), {}, ValueError, "fc_hz must lie in"),
-    (estimator.fir_response, (-1.5, 100.0, TS), {}, ValueError, "lam must lie in"),
+    (estimator.fir_filter, (-1.5,), {}, ValueError, "lam must lie in"),
     (estimator.fir_output, (X, 2.0), {}, ValueError, "lam must lie in"),
     (estimator.frequency_hz, (-1.2, TS), {}, ValueError, "lam must lie in"),
     (estimator.lambda_of, (NAN, TS), {}, ValueError, "f_hz must contain only finite"),
@@ -126,7 +129,6 @@ CASES = [
     (fleet.closed_loop_radius, ([NAN], [10050.0], 0.03, 0.03), {}, ValueError, "f1_hz must contain only finite"),
     (fleet.loop_metrics, (np.ones((2, 3)), [1.0, 2.0]), {}, ValueError, "L must have shape"),
     (fleet.controller_response, ([NAN],), {}, ValueError, "f_hz must contain only finite"),
-    (fleet.notch_response, (np.ones((1, 2)), np.ones((1, 2)), [100.0]), {}, ValueError, "biquads of shape"),
     (fleet.notches_from_lambda, ([1.5],), {}, ValueError, "lam must lie in"),
     (fleet.draw, (10,), {"spread": 0.7}, ValueError, "spread must lie in"),
     (fleet.draw, (10,), {"damping": (0.05, 0.01)}, ValueError, "damping must be \\(low, high\\)"),
@@ -182,7 +184,6 @@ CASES = [
     (fxlms.fit_fir, ([10.0, 20.0], [1.0], 2, T2), {}, ValueError, "H must have the shape of f_hz"),
     (fxlms.fit_fir, ([10.0], [1.0], -1, T2), {}, ValueError, "order must be >= 0"),
     (fxlms.fit_iir, ([10.0], [1.0], -1, 1, T2), {}, ValueError, "nb and na must be integers >= 0"),
-    (fxlms.response, ([1.0], [1.0], 300.0, T2), {}, ValueError, "f_hz must lie in"),
     (fxlms.convergence_time_s, ([1.0, 0.5], T2, 1.5), {}, ValueError, "level must lie in \\(0, 1\\)"),
     (fxlms.growth_steps, ([1.0, NAN],), {}, ValueError, "eps_norm must contain only finite"),
     (experiment.expected_autocorrelation, (experiment.MODE1, -1), {}, ValueError, "lags must be an integer >= 0"),
@@ -262,15 +263,13 @@ def _public_functions():
             if name.startswith("_") or not callable(obj) or inspect.isclass(obj) and name != "Comparison":
                 continue
             home = getattr(obj, "__module__", None) or ""
-            if home != module.__name__ and not home.startswith(module.__name__ + ".") \
-                    and not (short == "hdd" and name == "frequency_response"):
+            if home != module.__name__ and not home.startswith(module.__name__ + "."):
                 continue
             yield f"{short}.{name}"
 
 
 def test_every_public_function_has_a_bad_input_case_or_a_reason():
     covered = {_public_name(c[0]) for c in CASES}
-    covered |= {"hdd.frequency_response"} if any(c[0] is hdd.frequency_response for c in CASES) else set()
     missing = sorted(set(_public_functions()) - covered - set(EXEMPT))
     assert not missing, f"public functions without a bad-input case: {missing}"
 

@@ -5,6 +5,7 @@ import dataclasses
 import numpy as np
 import pytest
 
+from adaptive_servo import lti
 from adaptive_servo import estimator as est
 from adaptive_servo import experiment, hdd, paper
 
@@ -27,9 +28,9 @@ def test_tone_responses_recover_a_known_transfer():
 
 def test_open_loop_from_closed_inverts_the_loop():
     tones = paper.TONES_MODE1_HZ
-    T = hdd.frequency_response(hdd.excitation_to_pes(), tones)
-    C = hdd.frequency_response(hdd.controller(), tones)
-    P = hdd.frequency_response(hdd.plant(), tones)
+    T = lti.response_hz(hdd.excitation_to_pes(), tones)
+    C = lti.response_hz(hdd.controller(), tones)
+    P = lti.response_hz(hdd.plant(), tones)
     assert np.allclose(experiment.open_loop_from_closed(T, C), P, rtol=1e-9)
 
 

@@ -4,6 +4,7 @@ import control
 import numpy as np
 import pytest
 
+from adaptive_servo import lti
 from adaptive_servo import fleet, hdd, notch, paper
 
 TS = paper.TS
@@ -16,7 +17,7 @@ def test_plant_response_equals_state_space_model():
     f = np.geomspace(50, 11300, 200)
     P = fleet.plant_response(F1, F2, XI, XI, f)
     for i in range(3):
-        ref = hdd.frequency_response(hdd.plant(((F1[i], XI[i]), (F2[i], XI[i]))), f)
+        ref = lti.response_hz(hdd.plant(((F1[i], XI[i]), (F2[i], XI[i]))), f)
         assert np.max(np.abs(P[i] / ref - 1)) < 1e-10
 
 
@@ -67,7 +68,7 @@ def test_tone_estimates_equal_the_single_drive_experiment():
         assert lam[i] == pytest.approx(experiment.predicted_lambda_star(sc), abs=1e-12)
     assert list(interior) == [True, False]
     f = np.linspace(7300, 7500, 2001)       # peak of abs(w^2 P) on a fine grid
-    P = hdd.frequency_response(hdd.plant(((7420.0, 0.03), (10050.0, 0.03))), f)
+    P = lti.response_hz(hdd.plant(((7420.0, 0.03), (10050.0, 0.03))), f)
     assert peak[0] == pytest.approx(f[np.argmax(np.abs(P) * f**2)], abs=3.0)
     assert peak[1] == pytest.approx(estimator.frequency_hz(lam[1], TS), abs=1e-9)
 
@@ -82,7 +83,7 @@ def test_evaluate_equals_the_per_drive_functions(model):
     for name, pairs in (("none", []), ("wide", wide)):
         L = C * fleet.plant_response(F1, F2, XI, XI, f)
         for b, a in pairs:
-            L = L * fleet.notch_response(b, a, f)
+            L = L * lti.filter_response(b, a, f, paper.TS)
         for key, ref in zip(("fc", "pm", "gm"), fleet.loop_metrics(L, f)):
             assert np.array_equal(out[name][key], ref)
         rad = fleet.closed_loop_radius(F1, F2, XI, XI, pairs, estimator_model=model)

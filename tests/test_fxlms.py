@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from adaptive_servo import lti
 from adaptive_servo import fxlms, paper
 
 T = 1.0 / paper.FX_SAMPLING_HZ
@@ -19,7 +20,7 @@ def test_two_tap_compensator_equals_minus_gd_over_gu(models):
     Gu, Gd, _, _ = models
     for f in (5.0, 48.0, 120.0, 250.0):
         d0, d1 = fxlms.ideal_compensator(Gu, Gd, f, T)
-        H = -fxlms.frequency_response(Gd, f) / fxlms.frequency_response(Gu, f)
+        H = -lti.response_hz(Gd, f) / lti.response_hz(Gu, f)
         assert abs(d0 + d1 * np.exp(-2j * np.pi * f * T) - H) < 1e-12 * abs(H)
 
 
@@ -182,10 +183,10 @@ def test_floquet_radius_separates_converging_and_diverging_runs(models):
 def test_fits_recover_known_filters():
     f = np.linspace(1, 40, 60)
     h = np.array([0.3, -0.2, 0.1, 0.05])
-    H = fxlms.response(h, [1.0], f, T)
+    H = lti.filter_response(h, [1.0], f, T)
     assert np.allclose(fxlms.fit_fir(f, H, 3, T), h, atol=1e-10)
     b, a = np.array([0.2, 0.1]), np.array([1.0, -0.5])
-    bb, aa = fxlms.fit_iir(f, fxlms.response(b, a, f, T), 1, 1, T)
+    bb, aa = fxlms.fit_iir(f, lti.filter_response(b, a, f, T), 1, 1, T)
     assert np.allclose(bb, b, atol=1e-8) and np.allclose(aa, a, atol=1e-8)
 
 
@@ -248,7 +249,7 @@ def test_step_size_beyond_every_bound_warns(models):
 
 def transition_reference(Gu, d, v, mu, normalised=False, update_sign=-1):
     """Plain matrix-product oracle of the compiled transition_matrix."""
-    Au, Bu, Cu, Du = fxlms.ss_arrays(Gu)
+    Au, Bu, Cu, Du = lti.ss_arrays(Gu)
     nu = Au.shape[0]
     Phi = np.eye(2 + nu)
     for k in range(1, d.size):
@@ -396,7 +397,7 @@ def test_eq9_floquet_radius_equals_a_direct_run_of_9_and_the_average_for_small_s
 
 def test_eq9_mu_limit_brackets_its_radius_and_exceeds_the_loop_for_p_equal_1(models):
     Gu = models[0]
-    V = abs(fxlms.frequency_response(Gu, F))
+    V = abs(lti.response_hz(Gu, F))
     lim = fxlms.eq9_mu_limit(1.0, F, T, V)
     assert fxlms.eq9_floquet_radius(1.0, F, T, 0.999 * lim, V) < 1
     assert fxlms.eq9_floquet_radius(1.0, F, T, 1.001 * lim, V) > 1

@@ -6,6 +6,7 @@ import pytest
 import scipy.linalg
 from scipy.signal import cont2discrete
 
+from adaptive_servo import lti
 from adaptive_servo import hdd, paper
 
 TS, TD = paper.TS, paper.TD
@@ -131,9 +132,9 @@ def test_open_loop_closed_loop_stable_with_default_modes():
 
 def test_open_loop_is_product_of_blocks():
     f = np.array([300.0, 1200.0, 7400.0])
-    L = hdd.frequency_response(hdd.open_loop(), f)
-    C = hdd.frequency_response(hdd.controller(), f)
-    P = hdd.frequency_response(hdd.plant(), f)
+    L = lti.response_hz(hdd.open_loop(), f)
+    C = lti.response_hz(hdd.controller(), f)
+    P = lti.response_hz(hdd.plant(), f)
     assert np.allclose(L, C * P, rtol=1e-9)
 
 
@@ -141,19 +142,19 @@ def test_frequency_response_matches_python_control():
     L = hdd.open_loop()
     f = np.geomspace(50, 11000, 25)
     ref = np.array([L(np.exp(2j * np.pi * fi * TS)) for fi in f]).ravel()
-    assert np.allclose(hdd.frequency_response(L, f), ref, rtol=1e-9)
+    assert np.allclose(lti.response_hz(L, f), ref, rtol=1e-9)
 
 
 def test_margins_of_nominal_loop():
     L = hdd.open_loop()
     fc = hdd.crossover_hz(L)
-    assert abs(np.abs(hdd.frequency_response(L, fc)) - 1) < 1e-8
+    assert abs(np.abs(lti.response_hz(L, fc)) - 1) < 1e-8
     pm = hdd.phase_margin_deg(L)
     assert 30 < pm < 45
     gm = hdd.gain_margin_db(L)
     fp = hdd.phase_crossovers_hz(L)
-    assert np.allclose(np.imag(hdd.frequency_response(L, fp)), 0,
-                       atol=1e-8 * np.abs(hdd.frequency_response(L, fp)).max())
+    assert np.allclose(np.imag(lti.response_hz(L, fp)), 0,
+                       atol=1e-8 * np.abs(lti.response_hz(L, fp)).max())
     assert 0 < gm < 20
 
 
@@ -177,9 +178,9 @@ def test_notch_in_open_loop_removes_peak():
 
 def test_excitation_to_pes_equals_minus_p_times_sensitivity():
     f = np.array([500.0, 7400.0, 10050.0])
-    T = hdd.frequency_response(hdd.excitation_to_pes(), f)
-    L = hdd.frequency_response(hdd.open_loop(), f)
-    P = hdd.frequency_response(hdd.plant(), f)
+    T = lti.response_hz(hdd.excitation_to_pes(), f)
+    L = lti.response_hz(hdd.open_loop(), f)
+    P = lti.response_hz(hdd.plant(), f)
     assert np.allclose(T, -P / (1 + L), rtol=1e-8)
 
 
@@ -255,8 +256,8 @@ def test_blended_eq2_spans_derived_and_printed():
                              hdd.plant())
     L_name = control.series(hdd.controller(estimator_model="printed"), hdd.plant())
     f = np.array([300.0, 1200.0, 5000.0])
-    assert rel_err(hdd.frequency_response(L_tuple, f),
-                   hdd.frequency_response(L_name, f)) < 1e-10
+    assert rel_err(lti.response_hz(L_tuple, f),
+                   lti.response_hz(L_name, f)) < 1e-10
 
 
 def test_controller_rejects_badly_shaped_matrices():
@@ -267,15 +268,15 @@ def test_controller_rejects_badly_shaped_matrices():
 
 def test_perturbed_loop_nominal_equals_open_loop_and_delay_only_moves_phase():
     f = np.array([200.0, 1200.0, 7000.0])
-    nominal = hdd.frequency_response(hdd.perturbed_loop(), f)
-    assert rel_err(nominal, hdd.frequency_response(hdd.open_loop(), f)) < 1e-10
+    nominal = lti.response_hz(hdd.perturbed_loop(), f)
+    assert rel_err(nominal, lti.response_hz(hdd.open_loop(), f)) < 1e-10
     # an extra input delay d multiplies the continuous plant by exp(-j w d); sampled,
     # that holds up to aliasing, which is small well below Nyquist
-    delayed = hdd.frequency_response(hdd.perturbed_loop(extra_delay=5e-6), f[:2])
+    delayed = lti.response_hz(hdd.perturbed_loop(extra_delay=5e-6), f[:2])
     pure = nominal[:2] * np.exp(-2j * np.pi * f[:2] * 5e-6)
     assert np.allclose(delayed, pure, rtol=5e-5)
     assert not np.allclose(delayed, nominal[:2], rtol=1e-3)
-    doubled = hdd.frequency_response(hdd.perturbed_loop(gain=2.0), f)
+    doubled = lti.response_hz(hdd.perturbed_loop(gain=2.0), f)
     assert np.allclose(doubled, 2 * nominal, rtol=1e-9)
 
 
@@ -294,6 +295,6 @@ def test_subresonant_gain_is_the_modes_magnitude():
     assert hdd.subresonant_gain(f, modes) == pytest.approx(expected, rel=1e-12)
     assert hdd.subresonant_gain(f, ()) == 1.0
     # the modal loop's gain at f is the rigid loop's times this factor
-    ratio = (abs(hdd.frequency_response(hdd.open_loop(modes), f))
-             / abs(hdd.frequency_response(hdd.open_loop(()), f)))
+    ratio = (abs(lti.response_hz(hdd.open_loop(modes), f))
+             / abs(lti.response_hz(hdd.open_loop(()), f)))
     assert ratio == pytest.approx(expected, rel=2e-3)

@@ -4,6 +4,7 @@ import control
 import numpy as np
 import pytest
 
+from adaptive_servo import lti
 from adaptive_servo import Loop, hdd, notch, paper
 
 TS = paper.TS
@@ -18,13 +19,13 @@ def paper_loop():
 def test_open_loop_and_pes_path_equal_hdd(paper_loop):
     nb = notch.design(7400.0, TS, -20.0, 0.3)
     loop = paper_loop.with_notches(nb)
-    ref_L = hdd.frequency_response(hdd.open_loop(notches=[nb]), F)
-    ref_T = hdd.frequency_response(hdd.excitation_to_pes(notches=[nb]), F)
+    ref_L = lti.response_hz(hdd.open_loop(notches=[nb]), F)
+    ref_T = lti.response_hz(hdd.excitation_to_pes(notches=[nb]), F)
     assert np.allclose(loop.response(F), ref_L, rtol=1e-9)
     assert np.allclose(loop.response(F, "excitation_to_pes"), ref_T, rtol=1e-9)
     S = loop.response(F, "sensitivity")
     assert np.allclose(S, 1 / (1 + ref_L), rtol=1e-9)
-    assert np.allclose(loop.response(F, "notches"), notch.response(*nb, F, TS), rtol=1e-12)
+    assert np.allclose(loop.response(F, "notches"), lti.filter_response(*nb, F, TS), rtol=1e-12)
     assert len(paper_loop.notches) == 0 and len(loop.notches) == 1
 
 
@@ -61,7 +62,7 @@ def test_loop_rejects_what_is_not_a_siso_discrete_pair(paper_loop):
 def test_paper_loop_is_the_loop_of_hdd():
     nb = notch.design(10050.0, TS, -20.0, 0.3)
     loop = hdd.paper_loop(notches=[nb])
-    assert np.allclose(loop.response(F), hdd.frequency_response(hdd.open_loop(notches=[nb]), F),
+    assert np.allclose(loop.response(F), lti.response_hz(hdd.open_loop(notches=[nb]), F),
                        rtol=1e-9)
     printed = hdd.paper_loop(estimator_model="printed")
     assert abs(printed.margins().crossover_hz - loop.margins().crossover_hz) > 20.0

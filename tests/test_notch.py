@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 from scipy import signal
 
+from adaptive_servo import lti
 from adaptive_servo import notch, paper
 
 TS = paper.TS
@@ -13,7 +14,7 @@ TS = paper.TS
 def test_design_has_depth_at_centre_and_unit_gain_far_away():
     b, a = notch.design(7400.0, TS, -20.0, 0.3)
     assert a[0] == 1.0
-    g = np.abs(notch.response(b, a, [7400.0, 0.0, 0.5 / TS], TS))
+    g = np.abs(lti.filter_response(b, a, [7400.0, 0.0, 0.5 / TS], TS))
     assert 20 * np.log10(g[0]) == pytest.approx(-20.0, abs=1e-9)
     assert g[1] == pytest.approx(1.0, abs=1e-12) and g[2] == pytest.approx(1.0, abs=1e-12)
 
@@ -99,7 +100,7 @@ def test_prewarped_omega_is_tan_of_half_the_digital_frequency():
 def test_band_edges_have_the_level_gain(depth_db, xi, level_db):
     lo, hi = notch.band_edges_hz(7400.0, TS, depth_db, xi, level_db)
     b, a = notch.design(7400.0, TS, depth_db, xi)
-    g = 20 * np.log10(np.abs(notch.response(b, a, [lo, hi], TS)))
+    g = 20 * np.log10(np.abs(lti.filter_response(b, a, [lo, hi], TS)))
     assert g == pytest.approx([level_db, level_db], abs=1e-9)
     assert lo < 7400.0 < hi
     assert hi - lo == pytest.approx(notch.width_hz(b, a, TS, level_db), abs=2 * 0.5 / TS / 20000)  # grid: one step per edge
@@ -118,9 +119,9 @@ def test_width_factor_sqrt_one_minus_two_a_squared_in_prewarped_frequency():
 def test_xi_to_cover_is_the_smallest_damping_that_covers_the_band():
     xi = notch.xi_to_cover(7400.0, TS, -20.0, 7000.0, 8000.0)
     b, a = notch.design(7400.0, TS, -20.0, xi)
-    g = 20 * np.log10(np.abs(notch.response(b, a, [7000.0, 8000.0], TS)))
+    g = 20 * np.log10(np.abs(lti.filter_response(b, a, [7000.0, 8000.0], TS)))
     assert g.max() == pytest.approx(-10.0, abs=1e-9) and g.min() < -10.0
     b, a = notch.design(7400.0, TS, -20.0, 0.99 * xi)
-    assert 20 * np.log10(np.abs(notch.response(b, a, 8000.0, TS))) > -10.0
+    assert 20 * np.log10(np.abs(lti.filter_response(b, a, 8000.0, TS))) > -10.0
     with pytest.raises(ValueError, match="need f_lo_hz < f_hz < f_hi_hz"):
         notch.xi_to_cover(7400.0, TS, -20.0, 7500.0, 8000.0)

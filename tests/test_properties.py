@@ -3,6 +3,7 @@
 import numpy as np
 from hypothesis import given, settings, strategies as st
 
+from adaptive_servo import lti
 from adaptive_servo import estimator as est
 from adaptive_servo import hdd, notch, paper
 
@@ -15,7 +16,7 @@ NYQ = 0.5 / TS
 def test_designed_notch_is_stable_and_has_its_depth_at_the_centre(f_hz, depth_db, xi):
     b, a = notch.design(f_hz, TS, depth_db, xi)
     assert np.all(np.abs(np.roots(a)) < 1)
-    g = 20 * np.log10(abs(notch.response(b, a, f_hz, TS)))
+    g = 20 * np.log10(abs(lti.filter_response(b, a, f_hz, TS)))
     assert abs(g - depth_db) < 1e-6      # dB; rounding near the narrow pole-zero pair
 
 

@@ -13,8 +13,8 @@ DECLARED = tomllib.loads((ROOT / "tests" / "declared_numbers.toml").read_text())
 MAX_DECLARED = 15
 
 
-def allowed_for(chapter):
-    return pn.paper_numbers() | {pn.normalise(d["number"]) for d in DECLARED if d["chapter"] == chapter}
+def declared_for(chapter):
+    return {pn.normalise(d["number"]) for d in DECLARED if d["chapter"] == chapter}
 
 
 def test_checker_flags_typed_results_and_passes_glued_ones():
@@ -41,6 +41,6 @@ def test_few_declared_numbers_each_with_a_reason():
 
 @pytest.mark.parametrize("chapter", CHAPTERS, ids=lambda p: p.stem)
 def test_no_typed_result_numbers(chapter):
-    found = pn.chapter_report(chapter, allowed_for(chapter.stem))
+    found = pn.chapter_report(chapter, pn.paper_numbers(), declared_for(chapter.stem))
     listing = "\n".join(f"  cell {i}: {tok!r} in ...{ctx}..." for i, tok, ctx in found)
     assert not found, f"{len(found)} typed numbers in {chapter.name} (glue them or declare them):\n{listing}"

@@ -13,7 +13,7 @@ import warnings
 import numpy as np
 from numba import njit
 
-from ._checks import StepSizeWarning, below_nyquist, finite, finite_array, in_range, positive
+from ._checks import StepSizeWarning, below_nyquist, finite_array, in_range, positive
 
 
 # --- excitation and filters ---------------------------------------------------------
@@ -67,11 +67,14 @@ def bandpass(fc_hz, r, Ts):
     return K * np.array([1.0, 0.0, -1.0]), np.array([1.0, -2 * r * np.cos(w), r * r])
 
 
-def fir_response(lam, f_hz, Ts):
-    """Frequency response of the estimation filter (13), 1 - 2 lam e^{-jw} + e^{-2jw} (14)."""
+def fir_filter(lam):
+    """The estimation filter (13), y = x - 2 lam x1 + x2, as (b, a) in powers of z^-1.
+
+    Its response (14) is ``lti.filter_response(*fir_filter(lam), f_hz, Ts)``, with gain
+    2 abs(cos(w Ts) - lam) and a zero at cos(w0 Ts) = lam.
+    """
     lam = in_range("lam", lam, -1.0, 1.0)
-    zinv = np.exp(-2j * np.pi * np.asarray(f_hz, float) * positive("Ts", Ts))
-    return 1 - 2 * lam * zinv + zinv**2
+    return np.array([1.0, -2.0 * lam, 1.0]), np.array([1.0])
 
 
 def fir_output(x, lam):

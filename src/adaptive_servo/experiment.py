@@ -15,7 +15,7 @@ import control
 import numpy as np
 from scipy import signal
 
-from . import estimator, hdd, lti, notch, paper
+from . import estimator, hdd, lti, paper
 from ._checks import below_nyquist, finite_array, in_range, positive
 
 PES_COUNTS_PER_UNIT = 2.0**15
@@ -112,9 +112,9 @@ def tone_amplitudes(scenario, amplitude=1.0):
     """Steady-state amplitude of each tone in the band-passed PES [counts], from the
     frequency responses (no simulation): abs(P S) abs(H_BPF) per tone."""
     to_pes = hdd.excitation_to_pes(scenario.modes, Ts=scenario.Ts)
-    h_bpf = notch.response(*scenario.bpf, scenario.tones_hz, scenario.Ts)
+    h_bpf = lti.filter_response(*scenario.bpf, scenario.tones_hz, scenario.Ts)
     return (amplitude * PES_COUNTS_PER_UNIT
-            * np.abs(hdd.frequency_response(to_pes, scenario.tones_hz)) * np.abs(h_bpf))
+            * np.abs(lti.response_hz(to_pes, scenario.tones_hz)) * np.abs(h_bpf))
 
 
 def predicted_lambda_star(scenario):
@@ -201,7 +201,7 @@ def corrected_estimate_hz(run, scenario, amplitude=1.0):
     pes = run.pes[run.settle:] / PES_COUNTS_PER_UNIT
     T_tones = tone_responses(pes, tones, Ts, amplitude)
     T_tones = T_tones * np.exp(-2j * np.pi * tones * Ts * run.settle)   # record starts at settle
-    C = hdd.frequency_response(hdd.controller(Ts=Ts), tones)
+    C = lti.response_hz(hdd.controller(Ts=Ts), tones)
     mode = np.abs(open_loop_from_closed(T_tones, C)) * (2 * np.pi * tones) ** 2
     return float(parabolic_peak(tones, np.log(mode))[0])
 
@@ -272,8 +272,8 @@ def _controller(Ts):
 
 def _plant_and_controller(scenario, f_hz):
     """P and C of the scenario's loop at f_hz (the controller does not depend on the modes)."""
-    P = hdd.frequency_response(hdd.plant(scenario.modes, Ts=scenario.Ts), f_hz)
-    return P, hdd.frequency_response(_controller(float(scenario.Ts)), f_hz)
+    P = lti.response_hz(hdd.plant(scenario.modes, Ts=scenario.Ts), f_hz)
+    return P, lti.response_hz(_controller(float(scenario.Ts)), f_hz)
 
 
 def expected_autocorrelation(scenario, lags=2, amplitude=1.0, noise=True, grid=1 << 13):
@@ -294,7 +294,7 @@ def expected_autocorrelation(scenario, lags=2, amplitude=1.0, noise=True, grid=1
     w = (np.arange(grid) + 0.5) * np.pi / grid if with_noise else np.empty(0)  # midpoints of [0, pi]
     f = np.concatenate([tones, w / (2 * np.pi * Ts)])
     P, C = _plant_and_controller(scenario, f)
-    gain = np.abs(P / (1 + C * P) * notch.response(*scenario.bpf, f, Ts))   # abs(P S H)
+    gain = np.abs(P / (1 + C * P) * lti.filter_response(*scenario.bpf, f, Ts))   # abs(P S H)
     a = amplitude * PES_COUNTS_PER_UNIT * gain[:tones.size]
     R = 0.5 * (a**2) @ np.cos(np.outer(2 * np.pi * tones * Ts, lags))
     if with_noise:
@@ -348,8 +348,8 @@ def lambda_star_parts(scenario, mode_index):
         raise ValueError(f"mode_index must be in [0, {len(modes) - 1}], got {mode_index!r}")
     Ts = scenario.Ts
     tones = np.asarray(scenario.tones_hz, float)
-    h_bpf = np.abs(notch.response(*scenario.bpf, tones, Ts))
-    P = np.abs(hdd.frequency_response(hdd.plant(modes, Ts=Ts), tones))
+    h_bpf = np.abs(lti.filter_response(*scenario.bpf, tones, Ts))
+    P = np.abs(lti.response_hz(hdd.plant(modes, Ts=Ts), tones))
     to_hz = lambda lam: float(estimator.frequency_hz(lam, Ts))
     R = expected_autocorrelation(scenario, 1)
     return LambdaStarParts(

@@ -13,7 +13,7 @@ import numpy as np
 
 from . import hdd, notch, paper
 from ._checks import finite, finite_array, in_range
-from .lti import frequency_response
+from .lti import filter_response, response_hz
 
 
 def _mode_arrays(f1_hz, f2_hz, xi1, xi2, Ts):
@@ -252,18 +252,7 @@ def loop_metrics(L, f_hz):
 def controller_response(f_hz, Ts=paper.TS, Td=paper.TD, estimator_model="derived"):
     """C(e^{j w Ts}) of the paper's controller (3)/(4) on a grid; ``estimator_model``
     is the form of eq. (2) its estimator uses ("derived" or "printed")."""
-    return frequency_response(hdd.controller(Ts=Ts, Td=Td, estimator_model=estimator_model), f_hz)
-
-
-def notch_response(b, a, f_hz, Ts=paper.TS):
-    """Batched notch response: b, a of shape (drives, 3) -> (drives, len(f_hz))."""
-    zinv = np.exp(-2j * np.pi * finite_array("f_hz", f_hz, ndim=(0, 1)) * Ts)[None, :]
-    b = np.atleast_2d(finite_array("b", b, ndim=(1, 2)))
-    a = np.atleast_2d(finite_array("a", a, ndim=(1, 2)))
-    if b.shape[1] != 3 or a.shape != b.shape:
-        raise ValueError(f"b and a must be biquads of shape (drives, 3), got {b.shape} and {a.shape}")
-    powers = np.vstack([np.ones_like(zinv), zinv, zinv * zinv])      # (3, len(f_hz))
-    return (b.astype(complex) @ powers) / (a.astype(complex) @ powers)
+    return response_hz(hdd.controller(Ts=Ts, Td=Td, estimator_model=estimator_model), f_hz)
 
 
 def notches_from_lambda(lam, depth_db=paper.NOTCH_DEPTH_DB, xi=paper.NOTCH_XI, Ts=paper.TS):
@@ -346,7 +335,7 @@ def tone_estimates(drives, tones_hz, bpf, estimator_model="derived", Ts=paper.TS
     tones = finite_array("tones_hz", tones_hz, ndim=1)
     P = plant_response(*drives.modes, tones, Ts=Ts)
     C = controller_response(tones, Ts=Ts, estimator_model=estimator_model)
-    amp = np.abs(P / (1 + C * P)) * np.abs(notch_response(*bpf, tones, Ts=Ts))
+    amp = np.abs(P / (1 + C * P)) * np.abs(filter_response(*bpf, tones, Ts))
     cosw = np.cos(2 * np.pi * tones * Ts)
     lam = (amp**2 @ cosw) / (amp**2).sum(axis=1)
     peak, interior = experiment.parabolic_peak(tones, np.log(np.abs(P) * (2 * np.pi * tones) ** 2))
@@ -384,7 +373,7 @@ def evaluate(drives, strategies, f_hz, estimator_model="derived", chunk=1000, Ts
         for name, pairs in strategies.items():
             L = PC
             for b, a in pairs:
-                L = L * notch_response(b[sl], a[sl], f, Ts=Ts)
+                L = L * filter_response(b[sl], a[sl], f, Ts)
             r = out[name]
             r["fc"][sl], r["pm"][sl], r["gm"][sl] = loop_metrics(L, f)
             g = 20 * np.log10(np.abs(L))

@@ -18,7 +18,7 @@ from scipy.optimize import brentq
 
 from . import paper
 from ._checks import below_nyquist, finite, finite_array, in_range, positive
-from .lti import frequency_response, sampling_period
+from .lti import response_hz, sampling_period
 
 DEFAULT_MODES = ((paper.MODE1_HZ_ESTIMATED, 0.03), (paper.MODE2_HZ_ESTIMATED, 0.03))
 """Resonance modes ((f_hz, damping), ...) used when none are given.
@@ -378,33 +378,33 @@ def _f_grid(loop, n=4000, f_min_hz=10.0):
 def crossover_hz(loop, f_min_hz=10.0):
     """Lowest gain-crossover frequency of L: first f where abs(L) falls through 1."""
     f = _f_grid(loop, f_min_hz=f_min_hz)
-    g = np.log(np.abs(frequency_response(loop, f)))
+    g = np.log(np.abs(response_hz(loop, f)))
     idx = np.nonzero((g[:-1] > 0) & (g[1:] <= 0))[0]
     if idx.size == 0:
         raise ValueError("the loop gain never crosses 0 dB between "
                          f"{f_min_hz:g} Hz and Nyquist")
     i = idx[0]
-    return brentq(lambda x: np.log(np.abs(frequency_response(loop, x))), f[i], f[i + 1],
+    return brentq(lambda x: np.log(np.abs(response_hz(loop, x))), f[i], f[i + 1],
                   xtol=1e-9)
 
 
 def phase_margin_deg(loop, f_min_hz=10.0):
     """Phase margin: angle of -L at the (lowest) gain crossover, in degrees."""
     fc = crossover_hz(loop, f_min_hz)
-    return float(np.degrees(np.angle(-frequency_response(loop, fc))))
+    return float(np.degrees(np.angle(-response_hz(loop, fc))))
 
 
 def phase_crossovers_hz(loop, f_min_hz=10.0):
     """Frequencies where the angle of L passes through -180 deg (L real and negative)."""
     f = _f_grid(loop, f_min_hz=f_min_hz)
-    Lf = frequency_response(loop, f)
+    Lf = response_hz(loop, f)
     # -L crosses the positive real axis where Im(-L) changes sign with Re(-L) > 0.
     im = np.imag(-Lf)
     out = []
     for i in np.nonzero(np.sign(im[:-1]) != np.sign(im[1:]))[0]:
-        x = brentq(lambda s: np.imag(-frequency_response(loop, s)), f[i], f[i + 1],
+        x = brentq(lambda s: np.imag(-response_hz(loop, s)), f[i], f[i + 1],
                    xtol=1e-9)
-        if np.real(-frequency_response(loop, x)) > 0:
+        if np.real(-response_hz(loop, x)) > 0:
             out.append(x)
     return np.array(out)
 
@@ -421,7 +421,7 @@ def gain_margin_db(loop, f_min_hz=10.0):
     fp = fp[fp > fc]
     if fp.size == 0:
         return np.inf
-    return float(np.min(-20 * np.log10(np.abs(frequency_response(loop, fp)))))
+    return float(np.min(-20 * np.log10(np.abs(response_hz(loop, fp)))))
 
 
 def peak_gain_db(loop, f_lo_hz, f_hi_hz, n=2000):
@@ -431,7 +431,7 @@ def peak_gain_db(loop, f_lo_hz, f_hi_hz, n=2000):
     if f_hi_hz <= f_lo_hz:
         raise ValueError(f"f_hi_hz must exceed f_lo_hz, got [{f_lo_hz:g}, {f_hi_hz:g}]")
     f = np.linspace(f_lo_hz, f_hi_hz, n)
-    g = 20 * np.log10(np.abs(frequency_response(loop, f)))
+    g = 20 * np.log10(np.abs(response_hz(loop, f)))
     i = int(np.argmax(g))
     return float(g[i]), float(f[i])
 

@@ -16,7 +16,7 @@ import numpy as np
 
 from . import hdd
 from ._checks import finite_array
-from .lti import frequency_response, sampling_period
+from .lti import response_hz, sampling_period
 
 
 def _siso_discrete(name, sys):
@@ -111,7 +111,7 @@ class Loop:
                    "sensitivity": self.sensitivity, "excitation_to_pes": self.excitation_to_pes}
         if of not in systems:
             raise ValueError(f"of must be one of {sorted(systems)}, got {of!r}")
-        return frequency_response(systems[of](), f_hz)
+        return response_hz(systems[of](), f_hz)
 
     def is_stable(self):
         """True when the closed loop has every pole strictly inside the unit circle."""
@@ -124,8 +124,8 @@ class Loop:
         fc = hdd.crossover_hz(L, f_min_hz)
         fp = hdd.phase_crossovers_hz(L, f_min_hz)
         fp = fp[fp > fc]
-        gm = (float(np.min(-20 * np.log10(np.abs(frequency_response(L, fp))))) if fp.size
+        gm = (float(np.min(-20 * np.log10(np.abs(response_hz(L, fp))))) if fp.size
               else np.inf)
         return Margins(crossover_hz=fc,
-                       phase_margin_deg=float(np.degrees(np.angle(-frequency_response(L, fc)))),
+                       phase_margin_deg=float(np.degrees(np.angle(-response_hz(L, fc)))),
                        gain_margin_db=gm, stable=hdd.closed_loop_stable(L))

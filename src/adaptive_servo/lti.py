@@ -15,8 +15,13 @@ def sampling_period(sys):
     return float(Ts)
 
 
-def frequency_response(sys, f_hz):
-    """Complex response of a discrete SISO system at f_hz: C (zI - A)^-1 B + D, z = e^{j w Ts}."""
+def response_hz(sys, f_hz):
+    """Complex response of a discrete SISO system at f_hz: C (zI - A)^-1 B + D, z = e^{j w Ts}.
+
+    Frequencies in Hz, result a complex array (a complex number for scalar f_hz); not
+    python-control's ``frequency_response``, which takes rad/s and returns a
+    FrequencyResponseData object.
+    """
     f = np.atleast_1d(finite_array("f_hz", f_hz, ndim=(0, 1)))
     Ts = sampling_period(sys)
     sys = control.ss(sys)
@@ -29,6 +34,33 @@ def frequency_response(sys, f_hz):
         X = np.linalg.solve(z[:, None, None] * np.eye(n) - A, np.broadcast_to(B, (len(f), n, 1)))
         resp = (C @ X)[:, 0, 0] + D[0, 0]
     return resp if np.ndim(f_hz) else resp[0]
+
+
+def filter_response(b, a, f_hz, Ts):
+    """Complex response of the filter (b, a), in powers of z^-1, at f_hz in [0, Nyquist].
+
+    ``b`` and ``a`` may carry leading batch axes (one filter per row, e.g. one notch per
+    drive): the result has shape batch + shape(f_hz).  The one evaluation of (b, a)
+    filters in the package (notches, band-pass filters, the FIR filter (13), fitted
+    compensators).
+    """
+    Ts = positive("Ts", Ts)
+    f = finite_array("f_hz", f_hz, ndim=(0, 1))
+    if np.any(f < 0) or np.any(f > 0.5 / Ts):
+        raise ValueError(f"f_hz must lie in [0, {0.5 / Ts:g}] Hz (Nyquist), got {f_hz!r}")
+    b = finite_array("b", b)
+    a = finite_array("a", a)
+    if b.ndim == 0 or a.ndim == 0 or b.shape[:-1] != a.shape[:-1]:
+        raise ValueError(f"b and a must be coefficient arrays with the same batch shape, "
+                         f"got {b.shape} and {a.shape}")
+    if np.any(a[..., 0] == 0):
+        raise ValueError("a[0] must be nonzero (coefficients in powers of z^-1)")
+    zinv = np.exp(-2j * np.pi * f * Ts)
+    powers = lambda n: zinv[..., None] ** np.arange(n)            # shape(f) + (n,)
+    num = np.einsum("...k,fk->...f", b.astype(complex), np.atleast_2d(powers(b.shape[-1])))
+    den = np.einsum("...k,fk->...f", a.astype(complex), np.atleast_2d(powers(a.shape[-1])))
+    out = num / den
+    return out[..., 0] if f.ndim == 0 else out
 
 
 def zoh(sys, Ts):

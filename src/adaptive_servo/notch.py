@@ -8,7 +8,8 @@ form ``scipy.signal.lfilter``/``freqz`` take.  The depth is given in dB
 import numpy as np
 import control
 
-from ._checks import below_nyquist, finite, finite_array, in_range, positive
+from ._checks import below_nyquist, finite, in_range, positive
+from .lti import filter_response
 
 
 def _depth_factor(depth_db):
@@ -85,24 +86,16 @@ def xi_from_coefficients(lam, beta2):
     return float((1 - beta2) / (1 + beta2) / s)
 
 
-def response(b, a, f_hz, Ts):
-    """Complex frequency response of (b, a) in powers of z^-1 at f_hz."""
-    zinv = np.exp(-2j * np.pi * finite_array("f_hz", f_hz, ndim=(0, 1)) * positive("Ts", Ts))
-    num = np.polyval(finite_array("b", b, ndim=1)[::-1], zinv)
-    den = np.polyval(finite_array("a", a, ndim=1)[::-1], zinv)
-    return num / den
-
-
 def phase_loss_deg(b, a, f_hz, Ts):
     """Phase lag the filter adds at f_hz [deg, positive for a lag]."""
-    return float(-np.degrees(np.angle(response(b, a, f_hz, Ts))))
+    return float(-np.degrees(np.angle(filter_response(b, a, f_hz, Ts))))
 
 
 def width_hz(b, a, Ts, level_db=-3.0, n=20001):
     """Width of the band where the notch gain is below ``level_db`` [Hz]."""
     level_db = finite("level_db", level_db)
     f = np.linspace(0.0, 0.5 / positive("Ts", Ts), n)
-    below = 20 * np.log10(np.abs(response(b, a, f, Ts))) < level_db
+    below = 20 * np.log10(np.abs(filter_response(b, a, f, Ts))) < level_db
     if not below.any():
         return 0.0
     idx = np.nonzero(below)[0]

@@ -2,7 +2,6 @@
 
 import numpy as np
 
-from .. import notch
 from .models import _omega_T
 
 
@@ -44,9 +43,3 @@ def fit_iir(f_hz, H, nb, na, Ts, iterations=10):
         b, a = sol[: nb + 1], np.concatenate([[1.0], sol[nb + 1:]])
         weight = 1 / np.abs(np.polyval(a[::-1], np.exp(-1j * wT)))
     return b, a
-
-
-def response(b, a, f_hz, Ts):
-    """Frequency response of (b, a) in powers of z^-1 at f_hz (below Nyquist)."""
-    _omega_T(f_hz, Ts)
-    return notch.response(b, a, f_hz, Ts)

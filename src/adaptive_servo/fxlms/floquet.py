@@ -7,7 +7,7 @@ import numpy as np
 from numba import njit
 
 from .._checks import finite_array, positive, positive_array
-from ..lti import frequency_response, ss_arrays
+from ..lti import response_hz, ss_arrays
 from .models import _omega_T, two_tap
 from .simulation import _check_timing
 
@@ -85,7 +85,7 @@ def _floquet_tone(Gu, Gu_hat, f_hz, Ts, phase=_FLOQUET_PHASE):
     period = _tone_period(f_hz, Ts)
     k = np.arange(-1, period)
     d = np.cos(2 * np.pi * f_hz * Ts * k + phase)
-    G = frequency_response(Gu_hat, f_hz)
+    G = response_hz(Gu_hat, f_hz)
     v = np.abs(G) * np.cos(2 * np.pi * f_hz * Ts * k + phase + np.angle(G))
     return ss_arrays(Gu), d, v, period
 

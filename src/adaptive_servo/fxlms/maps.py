@@ -8,7 +8,7 @@ import numpy as np
 from scipy import signal
 
 from .._checks import StepSizeWarning, finite_array
-from ..lti import frequency_response
+from ..lti import response_hz
 from .floquet import _floquet_rho, _floquet_tone
 from .models import ideal_compensator, model_for_ratio, ratio_model
 from .signals import tone
@@ -55,7 +55,7 @@ def convergence_map(Gu, Gd, f_hz, Ts, phases_deg, mu_v2, *, magnitude=1.0, seeds
         raise ValueError(f"seeds must be an integer >= 1, got {seeds!r}")
     rng = np.random.default_rng(0)
     W = np.array(ideal_compensator(Gu, Gd, f_hz, Ts))
-    V = float(magnitude and abs(frequency_response(Gu, f_hz)) / magnitude)
+    V = float(magnitude and abs(response_hz(Gu, f_hz)) / magnitude)
     mu_sim = mus if normalised else mus / V**2        # the step sizes simulate() takes
     rows_d, rows_v, rows_w0 = [], [], []             # one signal per (angle, seed)
     rho = np.empty((phases.size, mus.size))

@@ -10,7 +10,7 @@ from scipy import signal
 
 from .. import paper
 from .._checks import below_nyquist, finite, finite_array, positive
-from ..lti import frequency_response, zoh
+from ..lti import response_hz, zoh
 
 
 def second_order(zeta, fn_hz):
@@ -59,13 +59,13 @@ def two_tap(H, f_hz, Ts):
 
 def ideal_compensator(Gu, Gd, f_hz, Ts):
     """(d0, d1) of the 2-tap compensator (4) equal to -Gd/Gu at f_hz."""
-    H = -frequency_response(Gd, f_hz) / frequency_response(Gu, f_hz)
+    H = -response_hz(Gd, f_hz) / response_hz(Gu, f_hz)
     return two_tap(H, f_hz, Ts)
 
 
 def ratio(Gu, Gu_hat, f_hz):
     """P = Gu/G^u at f_hz (8), complex."""
-    return frequency_response(Gu, f_hz) / frequency_response(Gu_hat, f_hz)
+    return response_hz(Gu, f_hz) / response_hz(Gu_hat, f_hz)
 
 
 def phase_ratio_deg(Gu, Gu_hat, f_hz, Ts):
@@ -90,7 +90,7 @@ def model_for_ratio(Gu, P, f_hz, Ts):
     P = complex(P)
     if not np.isfinite(P) or P == 0:
         raise ValueError(f"P must be a finite nonzero complex number, got {P!r}")
-    return two_tap(frequency_response(Gu, f_hz) / P, f_hz, Ts)
+    return two_tap(response_hz(Gu, f_hz) / P, f_hz, Ts)
 
 
 def ratio_model(Gu, P, f_hz, Ts):
