@@ -6,7 +6,7 @@ import inspect
 import numpy as np
 import pytest
 
-from adaptive_servo import ieej
+from adaptive_servo import correction, ieej, tracking
 from adaptive_servo import (estimator, experiment, fleet, fxlms, hdd, lti, notch, paper,
                             plotting, report, theorem)
 from adaptive_servo import bias
@@ -113,14 +113,14 @@ CASES = [
     (theorem.excursion_threshold, (X, [1e-3, 1e-4]), {}, ValueError, "mus must be a strictly increasing"),
     # experiment
     (experiment.simulate, (experiment.MODE1, 0), {}, ValueError, "n must be > 0"),
-    (experiment.tone_responses, (X, [7000.0, 20000.0], TS), {}, ValueError, "tones_hz\\[1\\] must lie in"),
-    (experiment.tone_responses, (X[:3], [7000.0, 7100.0], TS), {}, ValueError, "record must hold at least"),
-    (experiment.open_loop_from_closed, ([1.0, 2.0], [1.0]), {}, ValueError, "must have one shape"),
+    (correction.tone_responses, (X, [7000.0, 20000.0], TS), {}, ValueError, "tones_hz\\[1\\] must lie in"),
+    (correction.tone_responses, (X[:3], [7000.0, 7100.0], TS), {}, ValueError, "record must hold at least"),
+    (correction.open_loop_from_closed, ([1.0, 2.0], [1.0]), {}, ValueError, "must have one shape"),
     (experiment.simulate_drift, (experiment.MODE1, [7400.0] * 3, [10050.0] * 2), {}, ValueError, "must have one shape"),
-    (experiment.parabolic_peak, ([1.0, 2.0], [0.0, 1.0]), {}, ValueError, "y must have 2 "),
-    (experiment.parabolic_peak, ([1.0, 2.0, 3.0], [0.0, 1.0]), {}, ValueError, "along its last axis"),
-    (experiment.fft_peak_track, (X, TS, 4, 10, 100.0, 200.0), {}, ValueError, "n_fft must be an integer in"),
-    (experiment.fft_peak_track, (X, TS, 64, 10, 300.0, 200.0), {}, ValueError, "need 0 <= f_lo_hz < f_hi_hz"),
+    (correction.parabolic_peak, ([1.0, 2.0], [0.0, 1.0]), {}, ValueError, "y must have 2 "),
+    (correction.parabolic_peak, ([1.0, 2.0, 3.0], [0.0, 1.0]), {}, ValueError, "along its last axis"),
+    (tracking.fft_peak_track, (X, TS, 4, 10, 100.0, 200.0), {}, ValueError, "n_fft must be an integer in"),
+    (tracking.fft_peak_track, (X, TS, 64, 10, 300.0, 200.0), {}, ValueError, "need 0 <= f_lo_hz < f_hi_hz"),
     # fleet
     (fleet.plant_response, (ONE, [10050.0, 1.0], 0.03, 0.03, [100.0]), {}, ValueError, "f2_hz must have the shape"),
     (fleet.plant_response, (ONE, [12000.0], 0.03, 0.03, [100.0]), {}, ValueError, "f2_hz must lie in"),
@@ -186,10 +186,10 @@ CASES = [
     (fxlms.fit_iir, ([10.0], [1.0], -1, 1, T2), {}, ValueError, "nb and na must be integers >= 0"),
     (fxlms.convergence_time_s, ([1.0, 0.5], T2, 1.5), {}, ValueError, "level must lie in \\(0, 1\\)"),
     (fxlms.growth_steps, ([1.0, NAN],), {}, ValueError, "eps_norm must contain only finite"),
-    (experiment.expected_autocorrelation, (experiment.MODE1, -1), {}, ValueError, "lags must be an integer >= 0"),
-    (experiment.simulate_open_loop, (experiment.MODE1, 100), {"settle": 200}, ValueError, "settle must lie in"),
-    (experiment.mode_for_lambda_star, (1.5, experiment.MODE1, 0), {}, ValueError, "lam must lie in"),
-    (experiment.mode_for_lambda_star, (-0.4, experiment.MODE1, 0), {"bracket_hz": (8000.0, 7000.0)}, ValueError,
+    (bias.expected_autocorrelation, (experiment.MODE1, -1), {}, ValueError, "lags must be an integer >= 0"),
+    (bias.simulate_open_loop, (experiment.MODE1, 100), {"settle": 200}, ValueError, "settle must lie in"),
+    (bias.mode_for_lambda_star, (1.5, experiment.MODE1, 0), {}, ValueError, "lam must lie in"),
+    (bias.mode_for_lambda_star, (-0.4, experiment.MODE1, 0), {"bracket_hz": (8000.0, 7000.0)}, ValueError,
      "bracket_hz must be increasing"),
     # bias (the closed-loop bias study)
     (bias.tone_set, (7500.0, 1000.0, 30.0), {}, ValueError, "width_hz must be a whole multiple"),
@@ -222,17 +222,17 @@ EXEMPT = {
     "experiment.noise_to_pes": "takes a Noise record and a Generator; used by simulate",
     "experiment.tone_amplitudes": "takes a Scenario",
     "experiment.predicted_lambda_star": "takes a Scenario",
-    "experiment.corrected_estimate_hz": "takes a Run returned by simulate",
+    "correction.corrected_estimate_hz": "takes a Run returned by simulate",
     "report.cell": "formats any value as text",
     "report.glue": "stores any value for the prose (its name is checked, tested in test_report)",
     "report.comparison_table": "formats Comparison and Finding rows (tested in test_report)",
-    "experiment.lambda_star_parts": "takes a Scenario; mode_index checked in test_experiment",
+    "bias.lambda_star_parts": "takes a Scenario; mode_index checked in test_experiment",
     "experiment.settle_samples": "takes a Loop (validated by Loop itself)",
-    "experiment.corrected_from_pes": "takes a Loop and the PES of estimate(); tones_hz checked by tone_responses",
+    "correction.corrected_from_pes": "takes a Loop and the PES of estimate(); tones_hz checked by tone_responses",
     "report.assert_all": "checks Comparison rows (tested in test_report)",
     "report.record": "writes Comparison rows when the build asks (tested in test_report)",
     "ieej.benchmark_vcm_controller": "takes no arguments (published matrices)",
-    "bias.estimate_hz": "takes a Scenario (its lambda* from experiment.expected_autocorrelation)",
+    "bias.estimate_hz": "takes a Scenario (its lambda* from bias.expected_autocorrelation)",
     "hdd.paper_loop": "passes its arguments to plant and controller (their cases cover them)",
     "plotting.use_book_style": "presentation only",
     "plotting.bode_axes": "presentation only",
@@ -257,7 +257,7 @@ def test_bad_input_raises_a_clear_error(func, args, kwargs, exc, fragment):
 
 def _public_functions():
     for module in (hdd, lti, notch, estimator, theorem, experiment, fleet, fxlms, report, plotting,
-                   ieej, bias):
+                   ieej, bias, correction, tracking):
         short = module.__name__.split(".")[-1]
         for name, obj in vars(module).items():
             if name.startswith("_") or not callable(obj) or inspect.isclass(obj) and name != "Comparison":
@@ -279,7 +279,7 @@ def test_every_public_function_has_a_docstring():
     for qual in _public_functions():
         module_name, name = qual.split(".")
         modules = (hdd, lti, notch, estimator, theorem, experiment, fleet, fxlms, report, plotting, ieej,
-                   bias)
+                   bias, correction, tracking)
         obj = getattr({m.__name__.split(".")[-1]: m for m in modules}[module_name], name)
         if not (obj.__doc__ or "").strip():
             undocumented.append(qual)

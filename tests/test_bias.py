@@ -31,20 +31,20 @@ def test_noise_free_bias_is_the_tone_weighted_lambda_star():
 
 
 def test_noisy_bias_and_curve_agree_with_lambda_star_parts():
-    parts = experiment.lambda_star_parts(experiment.MODE1, 0)
+    parts = bias.lambda_star_parts(experiment.MODE1, 0)
     assert bias.bias_hz(experiment.MODE1, noise=True) == pytest.approx(parts.total_hz, abs=1e-6)
     curve = bias.estimate_curve_hz(experiment.MODE1, 0, [7000.0, 7400.0])
     assert curve[1] == pytest.approx(parts.noisy_hz, abs=1e-6)
     assert curve[0] < curve[1]                 # the estimate moves with the mode here
-    parts2 = experiment.lambda_star_parts(experiment.MODE2, 1)
+    parts2 = bias.lambda_star_parts(experiment.MODE2, 1)
     assert bias.bias_hz(experiment.MODE2, 1, noise=True) == pytest.approx(parts2.total_hz, abs=1e-6)
 
 
 def test_noise_alone_splits_the_expected_autocorrelation():
     sc = experiment.MODE1
     lam, share = bias.noise_alone(sc)
-    R_all = experiment.expected_autocorrelation(sc, 1)
-    R_tones = experiment.expected_autocorrelation(sc, 1, noise=False)
+    R_all = bias.expected_autocorrelation(sc, 1)
+    R_tones = bias.expected_autocorrelation(sc, 1, noise=False)
     R_noise = R_all - R_tones
     assert lam == pytest.approx(R_noise[1] / R_noise[0], rel=1e-9)
     assert share == pytest.approx(R_noise[0] / R_all[0], rel=1e-9)

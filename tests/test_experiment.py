@@ -5,7 +5,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from adaptive_servo import lti
+from adaptive_servo import bias, correction, lti
 from adaptive_servo import estimator as est
 from adaptive_servo import experiment, hdd, paper
 
@@ -23,7 +23,7 @@ def test_tone_responses_recover_a_known_transfer():
     k = np.arange(5000)
     c = np.array([1.0 + 0.5j, -0.2j, 0.3])
     sig = sum(np.real(ci * np.exp(2j * np.pi * f * TS * k)) for ci, f in zip(c, tones))
-    assert np.allclose(experiment.tone_responses(sig, tones, TS), c, atol=1e-10)
+    assert np.allclose(correction.tone_responses(sig, tones, TS), c, atol=1e-10)
 
 
 def test_open_loop_from_closed_inverts_the_loop():
@@ -31,12 +31,12 @@ def test_open_loop_from_closed_inverts_the_loop():
     T = lti.response_hz(hdd.excitation_to_pes(), tones)
     C = lti.response_hz(hdd.controller(), tones)
     P = lti.response_hz(hdd.plant(), tones)
-    assert np.allclose(experiment.open_loop_from_closed(T, C), P, rtol=1e-9)
+    assert np.allclose(correction.open_loop_from_closed(T, C), P, rtol=1e-9)
 
 
 def test_corrected_estimate_finds_the_mode_within_30_hz():
     run = experiment.simulate(experiment.MODE1, n=20000, seed=3)
-    assert experiment.corrected_estimate_hz(run, experiment.MODE1) == pytest.approx(7400.0, abs=30.0)
+    assert correction.corrected_estimate_hz(run, experiment.MODE1) == pytest.approx(7400.0, abs=30.0)
 
 
 def test_simulation_is_deterministic_for_a_seed():
@@ -62,11 +62,11 @@ def test_parabolic_peak_finds_the_vertex_of_a_sampled_parabola():
     grid = np.linspace(7000.0, 8000.0, 21)              # 50-Hz steps
     vertex = np.array([7040.0, 7433.3, 7960.0, 6900.0, 8100.0])
     y = -((grid[None, :] - vertex[:, None]) / 300.0) ** 2
-    position, interior = experiment.parabolic_peak(grid, y)
+    position, interior = correction.parabolic_peak(grid, y)
     assert np.array_equal(interior, [True, True, True, False, False])
     assert np.max(np.abs(position[:3] - vertex[:3])) < 1e-9
     assert np.array_equal(position[3:], [7000.0, 8000.0])      # ends: the grid point itself
-    single, inside = experiment.parabolic_peak(grid, y[1])
+    single, inside = correction.parabolic_peak(grid, y[1])
     assert inside and single == pytest.approx(7433.3, abs=1e-9)
 
 
@@ -74,50 +74,50 @@ def test_expected_autocorrelation_matches_simulation():
     """Noise-free: the steady-state tones alone; with noise: the mean of simulated runs."""
     quiet = dataclasses.replace(experiment.MODE1, noise=experiment.NO_NOISE)
     R_sim = est.autocorrelation(experiment.simulate(quiet, n=20000, seed=0).x, 2)
-    R = experiment.expected_autocorrelation(quiet, 2)
+    R = bias.expected_autocorrelation(quiet, 2)
     # a finite record keeps cross terms between tones of order 1/(n spacing): 1 %
     assert np.allclose(R, R_sim, rtol=1e-2) and abs(R[1] / R[0] - R_sim[1] / R_sim[0]) < 1e-3
     noisy = [est.autocorrelation(experiment.simulate(experiment.MODE2, n=20000, seed=s).x, 1)
              for s in range(4)]
-    R_noisy = experiment.expected_autocorrelation(experiment.MODE2, 1)
+    R_noisy = bias.expected_autocorrelation(experiment.MODE2, 1)
     lam_sim = np.mean([r[1] / r[0] for r in noisy])
     assert abs(R_noisy[1] / R_noisy[0] - lam_sim) < 2e-3
     assert abs(R_noisy[0] / np.mean([r[0] for r in noisy]) - 1) < 0.03
     # the noise is what moves it: noise-free lambda* is far from the noisy one
-    assert abs(experiment.expected_autocorrelation(experiment.MODE2, 1, noise=False)[1]
-               / experiment.expected_autocorrelation(experiment.MODE2, 1, noise=False)[0] - lam_sim) > 0.01
+    assert abs(bias.expected_autocorrelation(experiment.MODE2, 1, noise=False)[1]
+               / bias.expected_autocorrelation(experiment.MODE2, 1, noise=False)[0] - lam_sim) > 0.01
 
 
 def test_lambda_star_parts_add_up_and_match_their_definitions():
-    parts = experiment.lambda_star_parts(experiment.MODE2, 1)
+    parts = bias.lambda_star_parts(experiment.MODE2, 1)
     assert parts.mode_hz == experiment.MODE2.modes[1][0]
     total = parts.weighting_hz + parts.feedback_hz + parts.noise_hz
     assert abs(total - parts.total_hz) < 1e-9
     lam_closed = experiment.predicted_lambda_star(experiment.MODE2)
     assert abs(parts.closed_loop_hz - est.frequency_hz(lam_closed, experiment.MODE2.Ts)) < 1e-9
     with pytest.raises(ValueError, match="mode_index must be in \\[0, 1\\]"):
-        experiment.lambda_star_parts(experiment.MODE2, 2)
+        bias.lambda_star_parts(experiment.MODE2, 2)
 
 
 def test_mode_for_lambda_star_inverts_the_forward_model():
     modes = ((7150.0, 0.02), experiment.MODE1.modes[1])
     sc = dataclasses.replace(experiment.MODE1, modes=modes)
     for noise in (False, True):
-        R = experiment.expected_autocorrelation(sc, 1, noise=noise)
-        f = experiment.mode_for_lambda_star(R[1] / R[0], experiment.MODE1, 0, damping=0.02, noise=noise)
+        R = bias.expected_autocorrelation(sc, 1, noise=noise)
+        f = bias.mode_for_lambda_star(R[1] / R[0], experiment.MODE1, 0, damping=0.02, noise=noise)
         assert abs(f - 7150.0) < 0.5
-    assert np.isnan(experiment.mode_for_lambda_star(0.99, experiment.MODE1, 0))
+    assert np.isnan(bias.mode_for_lambda_star(0.99, experiment.MODE1, 0))
     with pytest.raises(ValueError, match="lam must lie in"):
-        experiment.mode_for_lambda_star(1.5, experiment.MODE1, 0)
+        bias.mode_for_lambda_star(1.5, experiment.MODE1, 0)
 
 
 def test_open_loop_simulation_matches_the_open_loop_tone_weighting():
     # lambda* of the plant-only run equals (21) with weights abs(P) abs(H_BPF), for both
     # modes; without removing the rigid body's drift it would be hundreds of Hz off.
     for i, sc in enumerate((experiment.MODE1, experiment.MODE2)):
-        run = experiment.simulate_open_loop(sc)
+        run = bias.simulate_open_loop(sc)
         f_sim = est.frequency_hz(est.lambda_star(run.x), TS)
-        assert abs(f_sim - experiment.lambda_star_parts(sc, i).open_loop_hz) < 1.0
+        assert abs(f_sim - bias.lambda_star_parts(sc, i).open_loop_hz) < 1.0
         assert abs(np.mean(run.x)) < 1e-3 * np.std(run.x)
-    run = experiment.simulate_open_loop(experiment.MODE1, n=3000, settle=0)
+    run = bias.simulate_open_loop(experiment.MODE1, n=3000, settle=0)
     assert run.x.size == 3000 and run.settle == 0

@@ -1,16 +1,22 @@
 """The closed-loop bias of lambda* (21) against cos(w_r Ts) (22): helpers of the Part III study.
 
-Every quantity is an expectation (:func:`experiment.expected_autocorrelation`): no
-simulation, no seed.  Frequencies in Hz; a bias is the estimate of (22) minus the true
+Every quantity is an expectation (:func:`expected_autocorrelation`): no simulation, no
+seed; :func:`lambda_star_parts` takes the bias apart (tone weighting, feedback, noise),
+:func:`mode_for_lambda_star` asks the inverse question, :func:`simulate_open_loop` is the
+ablation by simulation.  Frequencies in Hz; a bias is the estimate of (22) minus the true
 mode.
 """
 
 import dataclasses
+import functools
+from dataclasses import dataclass
 
 import numpy as np
+from scipy import signal
 
-from . import estimator, experiment
-from ._checks import finite, finite_array, positive
+from . import estimator, experiment, hdd, lti
+from ._checks import below_nyquist, finite, finite_array, in_range, positive
+from .experiment import PES_COUNTS_PER_UNIT, Run, predicted_lambda_star
 
 
 def tone_set(center_hz, width_hz, spacing_hz):
@@ -39,7 +45,7 @@ def scaled_noise(scale, noise=experiment.Noise()):
 
 def estimate_hz(scenario, noise=True):
     """Frequency (22) of the expected lambda* = R(1)/R(0) (21) of ``scenario`` [Hz]."""
-    R = experiment.expected_autocorrelation(scenario, 1, noise=noise)
+    R = expected_autocorrelation(scenario, 1, noise=noise)
     return float(estimator.frequency_hz(R[1] / R[0], scenario.Ts))
 
 
@@ -74,6 +80,161 @@ def noise_alone(scenario):
     nz = scenario.noise
     if not (nz.nrro_rms or nz.measurement_rms):
         raise ValueError(f"scenario.noise must have a nonzero RMS value, got {nz!r}")
-    R_noise = experiment.expected_autocorrelation(scenario, 1, amplitude=0.0)
-    R_all = experiment.expected_autocorrelation(scenario, 1)
+    R_noise = expected_autocorrelation(scenario, 1, amplitude=0.0)
+    R_all = expected_autocorrelation(scenario, 1)
     return float(R_noise[1] / R_noise[0]), float(R_noise[0] / R_all[0])
+
+
+
+# --- the closed-loop bias of lambda*, taken apart ----------------------------------------
+
+@functools.lru_cache(maxsize=8)
+def _controller(Ts):
+    return hdd.controller(Ts=Ts)
+
+
+def _plant_and_controller(scenario, f_hz):
+    """P and C of the scenario's loop at f_hz (the controller does not depend on the modes)."""
+    P = lti.response_hz(hdd.plant(scenario.modes, Ts=scenario.Ts), f_hz)
+    return P, lti.response_hz(_controller(float(scenario.Ts)), f_hz)
+
+
+def expected_autocorrelation(scenario, lags=2, amplitude=1.0, noise=True, grid=1 << 13):
+    """Expected R(0..lags) of the band-passed PES in steady state [counts^2], no simulation.
+
+    Each tone of amplitude a in the filtered PES adds a^2/2 cos(w l Ts); the noise model
+    (if ``noise``) adds (1/pi) int_0^pi Phi(w) abs(S H)^2 cos(w l) dw, with the NRRO
+    spectrum of the Butterworth low-pass and the white measurement noise scaled to
+    their RMS values, as :func:`noise_to_pes` draws them.
+    """
+    Ts = scenario.Ts
+    if int(lags) != lags or lags < 0:
+        raise ValueError(f"lags must be an integer >= 0, got {lags!r}")
+    lags = np.arange(int(lags) + 1)
+    tones = np.asarray(scenario.tones_hz, float)
+    nz = scenario.noise
+    with_noise = noise and (nz.nrro_rms or nz.measurement_rms)
+    w = (np.arange(grid) + 0.5) * np.pi / grid if with_noise else np.empty(0)  # midpoints of [0, pi]
+    f = np.concatenate([tones, w / (2 * np.pi * Ts)])
+    P, C = _plant_and_controller(scenario, f)
+    gain = np.abs(P / (1 + C * P) * lti.filter_response(*scenario.bpf, f, Ts))   # abs(P S H)
+    a = amplitude * PES_COUNTS_PER_UNIT * gain[:tones.size]
+    R = 0.5 * (a**2) @ np.cos(np.outer(2 * np.pi * tones * Ts, lags))
+    if with_noise:
+        b, a_lp = signal.butter(2, nz.nrro_corner_hz, fs=1.0 / Ts)
+        shape = np.abs(signal.freqz(b, a_lp, worN=w)[1]) ** 2
+        phi = nz.nrro_rms**2 * shape / shape.mean() + nz.measurement_rms**2
+        S_H = (gain / np.abs(P))[tones.size:]                                   # abs(S H)
+        R = R + (phi * S_H**2) @ np.cos(np.outer(w, lags)) / grid
+    return R
+
+
+@dataclass(frozen=True)
+class LambdaStarParts:
+    """lambda* of one experiment built up one effect at a time, each as a frequency [Hz].
+
+    ``mode_hz`` is the true mode, whose cos(w_r Ts) (22) lambda* is meant to find;
+    ``open_loop_hz`` weights the tones by abs(P) abs(H_BPF) only (no feedback, no
+    noise); ``closed_loop_hz`` by abs(P S) abs(H_BPF) (what the loop adds);
+    ``noisy_hz`` adds the noise model's expected autocorrelation.
+    """
+
+    mode_hz: float
+    open_loop_hz: float
+    closed_loop_hz: float
+    noisy_hz: float
+
+    @property
+    def weighting_hz(self):
+        """Bias from the tone weighting of the plant alone."""
+        return self.open_loop_hz - self.mode_hz
+
+    @property
+    def feedback_hz(self):
+        """What the feedback loop (S) adds to it."""
+        return self.closed_loop_hz - self.open_loop_hz
+
+    @property
+    def noise_hz(self):
+        """What the noise model adds on top."""
+        return self.noisy_hz - self.closed_loop_hz
+
+    @property
+    def total_hz(self):
+        return self.noisy_hz - self.mode_hz
+
+
+def lambda_star_parts(scenario, mode_index):
+    """:class:`LambdaStarParts` of ``scenario`` for its mode ``mode_index`` (0 or 1)."""
+    modes = scenario.modes
+    if mode_index not in range(len(modes)):
+        raise ValueError(f"mode_index must be in [0, {len(modes) - 1}], got {mode_index!r}")
+    Ts = scenario.Ts
+    tones = np.asarray(scenario.tones_hz, float)
+    h_bpf = np.abs(lti.filter_response(*scenario.bpf, tones, Ts))
+    P = np.abs(lti.response_hz(hdd.plant(modes, Ts=Ts), tones))
+    to_hz = lambda lam: float(estimator.frequency_hz(lam, Ts))
+    R = expected_autocorrelation(scenario, 1)
+    return LambdaStarParts(
+        mode_hz=float(modes[mode_index][0]),
+        open_loop_hz=to_hz(estimator.lambda_star_from_tones(P * h_bpf, tones, Ts)),
+        closed_loop_hz=to_hz(predicted_lambda_star(scenario)),
+        noisy_hz=to_hz(R[1] / R[0]))
+
+
+def mode_for_lambda_star(lam, scenario, mode_index, *, damping=None, noise=True,
+                         bracket_hz=None):
+    """True frequency of mode ``mode_index`` for which the loop returns lambda* = ``lam``.
+
+    The inverse question of the estimation chapters: the loop's other mode stays as in
+    ``scenario``; ``damping`` replaces the mode's damping (None keeps it); with ``noise``
+    the expected noisy lambda* (:func:`expected_autocorrelation`) is matched, else the
+    noise-free one.  Returns the frequency in Hz, or NaN when ``lam`` is not reached
+    inside ``bracket_hz`` (default: the tone range +-15 %).
+    """
+    import dataclasses
+    from scipy.optimize import brentq
+    lam = in_range("lam", lam, -1.0, 1.0)
+    if mode_index not in range(len(scenario.modes)):
+        raise ValueError(f"mode_index must be in [0, {len(scenario.modes) - 1}], got {mode_index!r}")
+    f0, z0 = scenario.modes[mode_index]
+    z = z0 if damping is None else positive("damping", damping)
+    tones = np.asarray(scenario.tones_hz, float)
+    if bracket_hz is None:
+        bracket_hz = (0.85 * tones.min(), min(1.15 * tones.max(), 0.49 / scenario.Ts))
+    lo, hi = (below_nyquist(f"bracket_hz[{i}]", f, scenario.Ts) for i, f in enumerate(bracket_hz))
+    if not lo < hi:
+        raise ValueError(f"bracket_hz must be increasing, got {bracket_hz!r}")
+
+    def gap(f_hz):
+        modes = list(scenario.modes)
+        modes[mode_index] = (f_hz, z)
+        sc = dataclasses.replace(scenario, modes=tuple(modes))
+        R = expected_autocorrelation(sc, 1, noise=noise)
+        return R[1] / R[0] - lam
+    grid = np.linspace(lo, hi, 25)
+    values = np.array([gap(f) for f in grid])
+    sign_change = np.nonzero(np.sign(values[:-1]) != np.sign(values[1:]))[0]
+    if not sign_change.size:
+        return float("nan")
+    i = sign_change[0]
+    return float(brentq(gap, grid[i], grid[i + 1], xtol=0.01))
+
+
+def simulate_open_loop(scenario, n=20000, settle=2000, amplitude=1.0):
+    """The experiment with the feedback loop cut: PES = -P ext, noise-free, eq. (11).
+
+    The ablation of the loop's part of the bias of (21): the scenario's tones drive the
+    plant alone (no controller, no noise; ``scenario.noise`` is ignored).  The rigid
+    body 1/s^2 started at rest drifts (a constant velocity from the tones' first
+    half-cycle), which a steady-state tone model (11) does not contain; the least-squares
+    line of the PES is removed before the band-pass filter.  Returns a :class:`Run`.
+    """
+    n = int(positive("n", n))
+    settle = int(in_range("settle", settle, 0, n - 3))
+    ext = estimator.excitation(scenario.tones_hz, scenario.Ts, n, amplitude)
+    pes = -lti.simulate(hdd.plant(scenario.modes, Ts=scenario.Ts), ext) * PES_COUNTS_PER_UNIT
+    k = np.arange(n)
+    pes = pes - np.polyval(np.polyfit(k, pes, 1), k)
+    b, a = scenario.bpf
+    return Run(ext, pes, signal.lfilter(b, a, pes), settle)

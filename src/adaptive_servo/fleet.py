@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import hdd, notch, paper
+from . import correction, hdd, notch, paper
 from ._checks import finite, finite_array, in_range
 from .lti import filter_response, response_hz
 
@@ -325,7 +325,7 @@ def tone_estimates(drives, tones_hz, bpf, estimator_model="derived", Ts=paper.TS
 
     The paper's lambda* (21) weights the tones (10) by abs(P S)^2 abs(H_BPF)^2 (the
     steady state (11) through the band-pass filter (12)); the corrected estimator
-    (:func:`adaptive_servo.experiment.corrected_estimate_hz`, noise-free, so P is
+    (:func:`adaptive_servo.correction.corrected_estimate_hz`, noise-free, so P is
     recovered exactly) locates the peak of abs(w^2 P) on the tone grid.  A peak at an end
     of the grid is no estimate; there the corrected estimator falls back to lambda*.
 
@@ -338,7 +338,7 @@ def tone_estimates(drives, tones_hz, bpf, estimator_model="derived", Ts=paper.TS
     amp = np.abs(P / (1 + C * P)) * np.abs(filter_response(*bpf, tones, Ts))
     cosw = np.cos(2 * np.pi * tones * Ts)
     lam = (amp**2 @ cosw) / (amp**2).sum(axis=1)
-    peak, interior = experiment.parabolic_peak(tones, np.log(np.abs(P) * (2 * np.pi * tones) ** 2))
+    peak, interior = correction.parabolic_peak(tones, np.log(np.abs(P) * (2 * np.pi * tones) ** 2))
     peak = np.where(interior, peak, estimator.frequency_hz(lam, Ts))
     return lam, peak, interior
 

@@ -1,0 +1,116 @@
+"""The loop-corrected estimate of this book: the closed loop of a tone experiment undone.
+
+The paper's estimate lambda* = R(1)/R(0) weights the tones by the closed-loop response
+-P S, so it is biased towards the closed-loop resonance.  Here the PES of the same
+experiment is fitted tone by tone (:func:`tone_responses`), the plant is recovered with
+the drive's own controller (:func:`open_loop_from_closed`) and its peak on the tone grid
+is refined by a parabola (:func:`parabolic_peak`).
+"""
+
+import numpy as np
+
+from . import hdd, lti
+from ._checks import below_nyquist, finite_array, positive
+
+
+def tone_responses(record, tones_hz, Ts, amplitude=1.0):
+    """Complex response per unit excitation of each tone, by least squares.
+
+    Fits ``record`` ~ sum_i Re(c_i e^{j w_i k}) and returns c_i / amplitude, i.e. the
+    closed-loop transfer from the zero-phase tones of (10) to the signal.  Exact for a
+    noise-free steady state; noise averages out with the record length.
+    """
+    record = finite_array("record", record, ndim=1)
+    Ts = positive("Ts", Ts)
+    tones = finite_array("tones_hz", tones_hz, ndim=1)
+    for i, f in enumerate(tones):
+        below_nyquist(f"tones_hz[{i}]", f, Ts)
+    if record.size < 2 * tones.size:
+        raise ValueError(f"record must hold at least 2 samples per tone ({2 * tones.size}), got {record.size}")
+    k = np.arange(len(record))
+    w = 2 * np.pi * tones * Ts
+    A = np.hstack([np.cos(np.outer(k, w)), -np.sin(np.outer(k, w))])
+    # normal equations: 2 x tones unknowns against a long record, well conditioned for
+    # distinct tones, and 15x faster than lstsq's QR of the tall matrix
+    coef = np.linalg.solve(A.T @ A, A.T @ np.asarray(record, float))
+    n = w.size
+    return (coef[:n] + 1j * coef[n:]) / amplitude
+
+
+def open_loop_from_closed(T_tones, C_tones):
+    """Plant response P from the measured excitation-to-PES response T = -P/(1 + C P).
+
+    Solving for P gives P = -T / (1 + C T); C is the drive's own controller, known to
+    its firmware.  Used to remove the closed-loop bias of lambda* (Part III study).
+    """
+    T_tones = np.asarray(T_tones, complex)
+    C_tones = np.asarray(C_tones, complex)
+    if T_tones.shape != C_tones.shape:
+        raise ValueError(f"T_tones and C_tones must have one shape, got {T_tones.shape} and {C_tones.shape}")
+    return -T_tones / (1 + C_tones * T_tones)
+
+
+def _parabolic_offset(y_left, y_mid, y_right):
+    """Vertex of the parabola through three equally spaced samples, in grid steps from
+    the middle one (within +-0.5 when the middle sample is the largest)."""
+    return 0.5 * (y_left - y_right) / (y_left - 2 * y_mid + y_right)
+
+
+def parabolic_peak(grid, y):
+    """Peak of y sampled on an evenly spaced ``grid`` (last axis), refined by
+    a parabola through the largest sample and its two neighbours.
+
+    Returns (position, interior): a maximum at either end of the grid cannot be
+    refined, and there the position is that grid point and ``interior`` is False.
+    """
+    grid = finite_array("grid", grid, ndim=1)
+    y = np.asarray(y, float)
+    if y.shape[-1] != grid.size or grid.size < 3:
+        raise ValueError(f"y must have {grid.size} (>= 3) samples along its last axis, got {y.shape}")
+    top = np.argmax(y, axis=-1)
+    interior = (top > 0) & (top < grid.size - 1)
+    i = np.clip(top, 1, grid.size - 2)[..., None]
+    left, mid, right = (np.take_along_axis(y, i + s, axis=-1)[..., 0] for s in (-1, 0, 1))
+    with np.errstate(divide="ignore", invalid="ignore"):    # edge rows are discarded below
+        refined = grid[i[..., 0]] + (grid[1] - grid[0]) * _parabolic_offset(left, mid, right)
+    return np.where(interior, refined, grid[top]), interior
+
+
+def corrected_estimate_hz(run, scenario, amplitude=1.0):
+    """Resonance frequency from a run with the closed-loop bias removed (this book's).
+
+    1. the PES is fitted tone by tone (:func:`tone_responses`), giving T = -P S;
+    2. the plant is recovered with the drive's own controller, P = -T/(1 + C T);
+    3. the rigid body is divided out (abs(w^2 P) is the mode's own response) and the peak
+       over the tone grid is located by parabolic interpolation in log magnitude.
+
+    Needs the tone grid to straddle the peak; returns the peak frequency in Hz.
+    """
+    from . import experiment
+    Ts = scenario.Ts
+    tones = np.asarray(scenario.tones_hz, float)
+    pes = run.pes[run.settle:] / experiment.PES_COUNTS_PER_UNIT
+    T_tones = tone_responses(pes, tones, Ts, amplitude)
+    T_tones = T_tones * np.exp(-2j * np.pi * tones * Ts * run.settle)   # record starts at settle
+    C = lti.response_hz(hdd.controller(Ts=Ts), tones)
+    mode = np.abs(open_loop_from_closed(T_tones, C)) * (2 * np.pi * tones) ** 2
+    return float(parabolic_peak(tones, np.log(mode))[0])
+
+
+def corrected_from_pes(loop, pes, tones_hz, amplitude=1.0, start=0, with_interior=False):
+    """Resonance frequency from the PES of a tone experiment, with the loop undone.
+
+    The record (starting at sample ``start`` of the excitation) is fitted tone by tone,
+    T = -P S; the plant follows with the loop's own controller and notches,
+    P = -T/(1 + C N T); the rigid body is divided out (abs(w^2 P)) and the peak over the
+    tone grid refined by a parabola in log magnitude.  The tone grid must straddle the
+    peak.  Units of ``pes`` are the plant's output units.  With ``with_interior`` the
+    result is (frequency, interior), interior False for a peak on the grid's edge.
+    """
+    tones = finite_array("tones_hz", tones_hz, ndim=1)
+    Ts = loop.Ts
+    T = tone_responses(pes, tones, Ts, amplitude) * np.exp(-2j * np.pi * tones * Ts * start)
+    CN = loop.response(tones, "controller") * loop.response(tones, "notches")
+    mode = np.abs(open_loop_from_closed(T, CN)) * (2 * np.pi * tones) ** 2
+    peak, interior = parabolic_peak(tones, np.log(mode))
+    return (float(peak), bool(interior)) if with_interior else float(peak)
