@@ -15,10 +15,10 @@ The printed '+' belongs to the control law u = -W^T xi.  ``update_sign=+1`` runs
 printed sign with this control law, which diverges (the Part II set-up chapter shows it).
 
 P = Gu/G^u (8) throughout; its angle is what the paper prints as the 'phase of G^u/Gu'.
-The package is split by idea: :mod:`.models` (plants of section 4, two-tap forms),
-:mod:`.conditions` (the paper's convergence conditions (14)-(29)), :mod:`.simulation`
-(the compiled FXLMS loop), :mod:`.floquet` (exact stability for a tone), :mod:`.maps`
-(convergence maps), :mod:`.signals` (tone, chirp) and :mod:`.fits` (fitted
+The package is split by idea: ``models`` (plants of section 4, two-tap forms),
+``conditions`` (the paper's convergence conditions (14)-(29)), ``simulation``
+(the compiled FXLMS loop), ``floquet`` (exact stability for a tone), ``maps``
+(convergence maps), ``signals`` (tone, chirp) and ``fits`` (fitted
 compensators).  Every public name is importable from ``adaptive_servo.fxlms``.
 """
 
