@@ -6,7 +6,7 @@ import inspect
 import numpy as np
 import pytest
 
-from adaptive_servo import correction, ieej, tracking
+from adaptive_servo import correction, ieej, population, tracking
 from adaptive_servo import (estimator, experiment, fleet, fxlms, hdd, lti, notch, paper,
                             plotting, report, theorem)
 from adaptive_servo import bias
@@ -205,6 +205,15 @@ CASES = [
     (ieej.vcm_controller, (), {"crossover_hz": 2e4}, ValueError, "crossover_hz must lie in"),
     (ieej.loop, ("cold",), {}, ValueError, "case must be one of"),
     (fxlms.classify, ([0.1, 0.2], [0.0]), {}, ValueError, "final_error and max_growth must have one shape"),
+    (population.from_modal_sum, ([[5000.0]], [[0.02]], [[1.0]], NAN, 1e-4), {}, ValueError,
+     "rigid_gain must contain only finite"),
+    (population.from_product, ([[7000.0]], [[1.5]], 1.0, 1e-4), {}, ValueError, "damping in \\(0, 1\\)"),
+    (population.response, (population.from_product([[7000.0]], [[0.03]], 1.0, 1e-4), [NAN]), {},
+     ValueError, "f_hz must contain only finite"),
+    (population.series_with_filters, (hdd.controller(), [[1.0, NAN, 1.0]], [[1.0, 0.0, 0.0]], 1), {},
+     ValueError, "b must contain only finite"),
+    (population.closed_loop_radius, (population.from_product([[7000.0]], [[0.03]], 1.0, 1e-4),
+                                     (np.eye(2),) * 4), {}, ValueError, "controller must be a SISO"),
     # report
     (report.table, (("a", "b"), [(1.0, 2.0)]), {"formats": (".1f",)}, ValueError, "formats must give one entry per column"),
     (report.Comparison, ("x", "s", 1.0, 1.0, 0.1), {"expect": "perhaps"}, ValueError, "expect must be 'agree' or 'differ'"),
@@ -232,6 +241,7 @@ EXEMPT = {
     "report.assert_all": "checks Comparison rows (tested in test_report)",
     "report.record": "writes Comparison rows when the build asks (tested in test_report)",
     "ieej.benchmark_vcm_controller": "takes no arguments (published matrices)",
+    "population.state_space": "takes ModalPlants, validated when they are built",
     "bias.estimate_hz": "takes a Scenario (its lambda* from bias.expected_autocorrelation)",
     "hdd.paper_loop": "passes its arguments to plant and controller (their cases cover them)",
     "plotting.use_book_style": "presentation only",
@@ -257,7 +267,7 @@ def test_bad_input_raises_a_clear_error(func, args, kwargs, exc, fragment):
 
 def _public_functions():
     for module in (hdd, lti, notch, estimator, theorem, experiment, fleet, fxlms, report, plotting,
-                   ieej, bias, correction, tracking):
+                   ieej, bias, correction, tracking, population):
         short = module.__name__.split(".")[-1]
         for name, obj in vars(module).items():
             if name.startswith("_") or not callable(obj) or inspect.isclass(obj) and name != "Comparison":
@@ -279,7 +289,7 @@ def test_every_public_function_has_a_docstring():
     for qual in _public_functions():
         module_name, name = qual.split(".")
         modules = (hdd, lti, notch, estimator, theorem, experiment, fleet, fxlms, report, plotting, ieej,
-                   bias, correction, tracking)
+                   bias, correction, tracking, population)
         obj = getattr({m.__name__.split(".")[-1]: m for m in modules}[module_name], name)
         if not (obj.__doc__ or "").strip():
             undocumented.append(qual)

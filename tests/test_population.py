@@ -1,0 +1,72 @@
+"""Populations as data (population.py) against the paper-specific fleet and single loops."""
+
+import control
+import numpy as np
+import pytest
+
+from adaptive_servo import Loop, fleet, hdd, ieej, lti, notch, paper, population
+
+TS, TD = paper.TS, paper.TD
+
+
+@pytest.fixture(scope="module")
+def drives():
+    rng = np.random.default_rng(4)
+    f1 = 7400.0 * rng.uniform(0.9, 1.1, 40)
+    f2 = 10050.0 * rng.uniform(0.9, 1.1, 40)
+    xi1, xi2 = rng.uniform(0.01, 0.08, 40), rng.uniform(0.01, 0.08, 40)
+    return f1, f2, xi1, xi2
+
+
+def test_product_form_equals_paper_fleet_responses(drives):
+    f1, f2, xi1, xi2 = drives
+    plants = population.from_product(np.column_stack([f1, f2]), np.column_stack([xi1, xi2]),
+                                     paper.KA, TS, TD)
+    f = np.linspace(50.0, 11000.0, 300)
+    ref = fleet.plant_response(f1, f2, xi1, xi2, f)
+    assert np.max(np.abs(population.response(plants, f) / ref - 1)) < 1e-9
+    one = lti.response_hz(hdd.plant(((f1[0], xi1[0]), (f2[0], xi2[0]))), f)
+    assert np.max(np.abs(population.response(plants, f)[0] / one - 1)) < 1e-9
+
+
+def test_closed_loop_radius_equals_the_fleet_without_its_state_layout(drives):
+    f1, f2, xi1, xi2 = drives
+    plants = population.from_product(np.column_stack([f1, f2]), np.column_stack([xi1, xi2]),
+                                     paper.KA, TS, TD)
+    got = population.closed_loop_radius(plants, hdd.controller())
+    assert np.allclose(got, fleet.closed_loop_radius(f1, f2, xi1, xi2), rtol=1e-9)
+    # one notch per drive, designed at each drive's own first mode
+    b, a = np.array([notch.design(f, TS, -20.0, 0.3) for f in f1]).transpose(1, 0, 2)
+    ctrl = population.series_with_filters(hdd.controller(), b, a, len(f1))
+    with_notch = population.closed_loop_radius(plants, ctrl)
+    assert np.allclose(with_notch, fleet.closed_loop_radius(f1, f2, xi1, xi2, [(b, a)]), rtol=1e-9)
+    assert np.any(np.abs(with_notch - got) > 1e-3)
+
+
+def test_modal_sum_equals_the_ieej_plant_and_its_loop():
+    for case in ieej.CASES:
+        modes = ieej.modes(case)
+        f = np.array([[m[0] for m in modes]])
+        z = np.array([[m[1] for m in modes]])
+        k = ieej.KP * np.array([[m[2] for m in modes]])
+        plants = population.from_modal_sum(f, z, k, ieej.KP * ieej.MODE_GAIN[0], ieej.TS)
+        grid = np.linspace(100.0, 20000.0, 200)
+        ref = lti.response_hz(ieej.vcm_plant(case), grid)
+        assert np.max(np.abs(population.response(plants, grid)[0] / ref - 1)) < 1e-6
+        for ctrl in (ieej.vcm_controller(), ieej.benchmark_vcm_controller()):
+            loop = Loop(ieej.vcm_plant(case), ctrl)
+            rho = population.closed_loop_radius(plants, ctrl)[0]
+            assert (rho < 1) == loop.is_stable()
+            M = np.asarray(loop.sensitivity().A, float)
+            assert abs(rho - np.max(np.abs(np.linalg.eigvals(M)))) < 1e-6
+
+
+def test_bad_input():
+    with pytest.raises(ValueError, match="damping and gain must have the shape of f_hz"):
+        population.from_modal_sum([[5000.0]], [[0.02, 0.03]], [[1.0]], 1.0, 1e-4)
+    with pytest.raises(ValueError, match="poles must lie in the open left half plane"):
+        population.ModalPlants(np.ones(1), np.zeros(1), np.array([[1.0 + 0j]]),
+                               np.array([[1.0 + 0j]]), 1e-4)
+    with pytest.raises(ValueError, match="controller must be a SISO control system or batched"):
+        population.closed_loop_radius(
+            population.from_product([[7000.0]], [[0.03]], 1.0, 1e-4), (np.eye(2),) * 4)
