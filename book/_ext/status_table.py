@@ -149,7 +149,7 @@ def _table(app, fromdoc):
            f"{agree} reproduced, {differ} differ with the cause shown, {failed} failing. "
            f"<strong>{len(findings)} findings of this book</strong>: {f_ok} hold, "
            f"{len(findings) - f_ok} outside their asserted range.</p>"]
-    head = ("<table class=\"table book-table status-table\"><thead><tr><th>item</th>"
+    head = ("<table class=\"table book-table status-table status-items\"><thead><tr><th>item</th>"
             "<th>checked quantities</th><th>repr.</th><th>differ</th><th>fail</th>"
             "<th>status</th></tr></thead><tbody>")
     for paper, chapters in by_paper.items():

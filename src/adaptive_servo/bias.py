@@ -105,7 +105,7 @@ def expected_autocorrelation(scenario, lags=2, amplitude=1.0, noise=True, grid=1
     Each tone of amplitude a in the filtered PES adds a^2/2 cos(w l Ts); the noise model
     (if ``noise``) adds (1/pi) int_0^pi Phi(w) abs(S H)^2 cos(w l) dw, with the NRRO
     spectrum of the Butterworth low-pass and the white measurement noise scaled to
-    their RMS values, as :func:`noise_to_pes` draws them.
+    their RMS values, as :func:`~adaptive_servo.experiment.noise_to_pes` draws them.
     """
     Ts = scenario.Ts
     if int(lags) != lags or lags < 0:

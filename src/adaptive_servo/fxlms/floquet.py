@@ -161,9 +161,9 @@ def exact_mu_limit(Gu, Gu_hat, f_hz, Ts, *, normalised=False, update_first=False
     """The first step size at which the exact (Floquet) radius at f_hz reaches 1.
 
     Scanned in log mu (``points_per_decade``, spacing 4.7 % by default) and refined by
-    bisection at the first unstable point (see :func:`_first_unstable`).  Returns 0.0
+    bisection at the first unstable point (see ``_first_unstable``).  Returns 0.0
     if even ``lo`` is unstable, ``hi`` if no step up to ``hi`` is.  Units of mu are
-    those of :func:`~adaptive_servo.fxlms.simulate` (normalised or not).
+    those of :func:`~adaptive_servo.fxlms.simulation.simulate` (normalised or not).
     """
     _check_timing(Gu, update_first)
     setup = _floquet_tone(Gu, Gu_hat, f_hz, Ts)

@@ -253,7 +253,7 @@ def growth_steps(eps_norm, tol=1e-3, floor=1e-6):
 
 
 CONVERGES_MONOTONICALLY, CONVERGES_WITH_GROWTH, UNDECIDED, DIVERGES = 0, 1, 2, 3
-"""Classes of a simulated run used by :func:`convergence_map`."""
+"""Classes of a simulated run used by :func:`~adaptive_servo.fxlms.maps.convergence_map`."""
 
 
 def classify(final_error, max_growth, growth_tol=1e-3, converged=0.1):
