@@ -241,6 +241,7 @@ EXEMPT = {
     "report.assert_all": "checks Comparison rows (tested in test_report)",
     "report.record": "writes Comparison rows when the build asks (tested in test_report)",
     "ieej.benchmark_vcm_controller": "takes no arguments (published matrices)",
+    "experiment.closed_loop_pes": "takes a Loop (validated by Loop) and signals checked by lti.simulate",
     "population.state_space": "takes ModalPlants, validated when they are built",
     "bias.estimate_hz": "takes a Scenario (its lambda* from bias.expected_autocorrelation)",
     "hdd.paper_loop": "passes its arguments to plant and controller (their cases cover them)",

@@ -1,6 +1,6 @@
 """The estimation experiment of Kang & Kim (2003), section IV, simulated.
 
-The closed servo loop of :mod:`adaptive_servo.hdd` is excited with the tone set (63) or
+Paper 1's closed servo loop (:func:`adaptive_servo.hdd.paper_loop`, a Loop) is excited with the tone set (63) or
 (66) at the actuator input; the PES picks up non-repeatable runout and measurement
 noise; the band-pass filter (64) or (67) cleans it; the LMS estimator (31) runs on the
 result.  The paper gives neither its DSP units nor its noise, so this module states
@@ -10,7 +10,6 @@ them (:data:`PES_COUNTS_PER_UNIT`, :class:`Noise`) and every chapter that uses t
 from dataclasses import dataclass, field
 
 
-import control
 import numpy as np
 from scipy import signal
 
@@ -98,14 +97,25 @@ def simulate(scenario, n=20000, seed=0, settle=2000, amplitude=1.0):
     Ts = scenario.Ts
     rng = np.random.default_rng(seed)
     ext = estimator.excitation(scenario.tones_hz, Ts, n, amplitude)
-    to_pes = hdd.excitation_to_pes(scenario.modes, Ts=Ts)
-    pes = lti.simulate(to_pes, ext) * PES_COUNTS_PER_UNIT
+    d = None
     if scenario.noise.nrro_rms or scenario.noise.measurement_rms:
-        S = control.feedback(1, hdd.open_loop(scenario.modes, Ts=Ts), sign=-1)
-        d = noise_to_pes(scenario.noise, n, Ts, rng)
-        pes = pes - lti.simulate(S, d)
+        d = noise_to_pes(scenario.noise, n, Ts, rng) / PES_COUNTS_PER_UNIT
+    pes = closed_loop_pes(hdd.paper_loop(scenario.modes, Ts=Ts), ext, d) * PES_COUNTS_PER_UNIT
     b, a = scenario.bpf
     return Run(ext, pes, signal.lfilter(b, a, pes), int(settle))
+
+
+def closed_loop_pes(loop, excitation, output_noise=None):
+    """PES of a :class:`~adaptive_servo.loop.Loop` from rest: -P S excitation - S d.
+
+    The excitation enters the actuator input after the notches; ``output_noise`` d (or
+    None) is added to the position before it is read.  Units: those of the loop (the
+    paper-1 scenarios scale to DSP counts around it).
+    """
+    pes = lti.simulate(loop.excitation_to_pes(), excitation)
+    if output_noise is not None:
+        pes = pes - lti.simulate(loop.sensitivity(), output_noise)
+    return pes
 
 
 def tone_amplitudes(scenario, amplitude=1.0):
@@ -220,10 +230,10 @@ def estimate(loop, tones_hz, bpf, *, n=20000, seed=0, amplitude=1.0, noise=None,
     if not 0 <= settle <= n // 2:
         raise ValueError(f"settle must lie in [0, {n // 2}], got {settle}")
     ext = estimator.excitation(tones_hz, Ts, n, amplitude)
-    pes = lti.simulate(loop.excitation_to_pes(), ext)
+    d = None
     if noise is not None and (noise.nrro_rms or noise.measurement_rms):
         d = noise_to_pes(noise, n, Ts, np.random.default_rng(seed))
-        pes = pes - lti.simulate(loop.sensitivity(), d)
+    pes = closed_loop_pes(loop, ext, d)
     filtered = signal.lfilter(b, a, pes)
     x = filtered[settle:]
     mu = DEFAULT_MU_FRACTION * estimator.theorem1_step_limit(x) if mu is None else positive("mu", mu)

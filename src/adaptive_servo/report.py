@@ -203,9 +203,9 @@ def comparison_table(rows):
     tables = []
     if comparisons:
         tables.append(table(
-            ("quantity", "source", "paper", "this book", "difference", "tolerance", "verdict", "why"),
+            ("quantity", "source", "paper", "this book", "tolerance", "verdict", "why"),
             [(r.quantity, r.source, f"{_fmt(r.printed)} {r.unit}".strip(), f"{_fmt(r.ours)} {r.unit}".strip(),
-              _fmt(r.difference), r.tolerance_text, r.verdict, r.why) for r in comparisons]))
+              r.tolerance_text, r.verdict, r.why) for r in comparisons]))
     if findings:
         tables.append(table(("finding", "source", "this book", "asserted range", "verdict", "why"),
                             [(r.statement, r.source, f"{_fmt(r.value)} {r.unit}".strip(), r.range_text,
