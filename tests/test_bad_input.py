@@ -214,6 +214,9 @@ CASES = [
      ValueError, "b must contain only finite"),
     (population.closed_loop_radius, (population.from_product([[7000.0]], [[0.03]], 1.0, 1e-4),
                                      (np.eye(2),) * 4), {}, ValueError, "controller must be a SISO"),
+    (fxlms.relative_rms, ([1.0, 2.0], [1.0]), {}, ValueError, "H must have the shape of reference"),
+    (fxlms.fit_candidates, ([1.0, 2.0], [1.0, 1.0], 1 / 600), {}, ValueError,
+     "f_lo_hz must leave at least 3 points"),
     # report
     (report.table, (("a", "b"), [(1.0, 2.0)]), {"formats": (".1f",)}, ValueError, "formats must give one entry per column"),
     (report.Comparison, ("x", "s", 1.0, 1.0, 0.1), {"expect": "perhaps"}, ValueError, "expect must be 'agree' or 'differ'"),

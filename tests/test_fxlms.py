@@ -437,3 +437,14 @@ def test_floquet_radii_equal_floquet_radius_one_by_one(models):
             assert got.shape == mus.shape and np.allclose(got, want, rtol=1e-13, atol=0)
     assert fxlms.floquet_radii(Gu, GB, F, T, [0.9])[0] > 1 > fxlms.floquet_radii(
         Gu, GB, F, T, [0.3])[0]             # case B's limit 0.8124 lies between
+
+
+def test_fit_candidates_recover_a_known_iir_and_rank_orders():
+    T_ = 1 / 600
+    f = np.linspace(8.0, 40.0, 60)
+    b, a = np.array([0.4, -0.1]), np.array([1.0, -0.5])
+    H = lti.filter_response(b, a, f, T_)
+    fits, err, pole = fxlms.fit_candidates(f, H, T_)
+    assert err[("IIR", 1)] < 1e-10 and abs(pole[("IIR", 1)] - 0.5) < 1e-8
+    assert err[("FIR", 1)] > err[("FIR", 6)] > err[("IIR", 1)]
+    assert pole[("FIR", 3)] == 0.0 and fxlms.relative_rms(H, H) == 0.0

@@ -27,7 +27,7 @@ from .conditions import (absolute_phase_condition, characteristic_coefficients, 
                          mean_condition_exact, mean_matrix, mean_spectral_radius,
                          mu_limit_mean_exact, mu_max_absolute, mu_max_mean, mu_max_normalised,
                          q2)
-from .fits import fit_fir, fit_iir
+from .fits import fit_candidates, fit_fir, fit_iir, relative_rms
 from .floquet import (_FLOQUET_PHASE, eq9_floquet_radius, eq9_mu_limit, eq28_floquet_radius,
                       exact_mu_limit, floquet_radii, floquet_radius, transition_matrix)
 from .maps import ConvergenceMap, convergence_map

@@ -2,6 +2,7 @@
 
 import numpy as np
 
+from ..lti import filter_response
 from .models import _omega_T
 
 
@@ -43,3 +44,31 @@ def fit_iir(f_hz, H, nb, na, Ts, iterations=10):
         b, a = sol[: nb + 1], np.concatenate([[1.0], sol[nb + 1:]])
         weight = 1 / np.abs(np.polyval(a[::-1], np.exp(-1j * wT)))
     return b, a
+
+
+def relative_rms(H, reference):
+    """RMS of H - reference relative to the RMS of reference (complex responses)."""
+    H, reference = np.asarray(H, complex), np.asarray(reference, complex)
+    if H.shape != reference.shape:
+        raise ValueError(f"H must have the shape of reference {reference.shape}, got {H.shape}")
+    return float(np.sqrt(np.mean(np.abs(H - reference) ** 2) / np.mean(np.abs(reference) ** 2)))
+
+
+def fit_candidates(f_hz, H, Ts, f_lo_hz=8.0, fir_orders=range(11), iir_orders=(1, 2, 3)):
+    """FIR and IIR compensators fitted to tracked points H(f) above ``f_lo_hz``.
+
+    Returns (fits, errors, poles), each keyed by ("FIR", order) or ("IIR", order) (IIR
+    orders are (order, order)): the (b, a) pair, the relative RMS error on the fitted
+    points, and the largest pole magnitude (0 for an FIR), from which section 4.2's
+    compensator is chosen.
+    """
+    f, H = np.asarray(f_hz, float), np.asarray(H, complex)
+    sel = f >= f_lo_hz
+    if sel.sum() < 3:
+        raise ValueError(f"f_lo_hz must leave at least 3 points above it, got {f_lo_hz!r}")
+    fits = {("FIR", m): (fit_fir(f[sel], H[sel], m, Ts), np.array([1.0])) for m in fir_orders}
+    fits.update({("IIR", m): fit_iir(f[sel], H[sel], m, m, Ts) for m in iir_orders})
+    errors = {k: relative_rms(filter_response(*ba, f[sel], Ts), H[sel]) for k, ba in fits.items()}
+    poles = {k: float(np.abs(np.roots(ba[1])).max()) if len(ba[1]) > 1 else 0.0
+             for k, ba in fits.items()}
+    return fits, errors, poles
