@@ -81,3 +81,27 @@ def test_solutions_are_executed_cells(path):
 def test_studies_have_exercises(path):
     md = "".join(source(c) for c in cells(path) if c["cell_type"] == "markdown")
     assert md.count("{exercise") >= 2, "a Part III study needs at least two exercises"
+
+
+SHOWN = ("display", "print", "plt.show", "report.assert_all", "plt.tight_layout",
+         "fig.tight_layout")
+
+
+@pytest.mark.parametrize("path", CHAPTERS, ids=lambda p: p.stem)
+def test_no_cell_ends_in_a_value_that_would_be_shown(path):
+    """A cell's last expression is displayed by Jupyter: a glued number or a list would
+    appear as a stray output (the browser check cannot tell it from a printed result)."""
+    import ast
+    stray = []
+    for i, c in enumerate(cells(path)):
+        src = source(c)
+        if c["cell_type"] != "code" or src.rstrip().endswith(";"):
+            continue
+        body = ast.parse(src).body
+        if not body or not isinstance(body[-1], ast.Expr) or isinstance(body[-1].value, ast.Constant):
+            continue
+        value = body[-1].value
+        name = ast.unparse(value.func) if isinstance(value, ast.Call) else ""
+        if not (name in SHOWN or name.startswith(("ax.", "axes", "plotting.")) or name.endswith(".append")):
+            stray.append((i, ast.unparse(value)[:40]))
+    assert not stray, f"cells ending in a shown value (assign it to _): {stray}"
