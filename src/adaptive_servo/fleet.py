@@ -34,44 +34,18 @@ def _mode_arrays(f1_hz, f2_hz, xi1, xi2, Ts):
     return f1, f2
 
 
-def _zoh_delay_term(p, r, zinv, Ts, Td):
-    """Discrete response of r/(s - p) behind a ZOH with input delay Td, at z^-1 = zinv."""
-    e_rest = np.exp(p * (Ts - Td))
-    g0 = r * (e_rest - 1) / p
-    g1 = r * e_rest * (np.exp(p * Td) - 1) / p
-    return (g0 * zinv + g1 * zinv**2) / (1 - np.exp(p * Ts) * zinv)
-
-
 def plant_response(f1_hz, f2_hz, xi1, xi2, f_hz, Ka=paper.KA, Ts=paper.TS, Td=paper.TD):
     """P(e^{j w Ts}) of model (5) for many drives: arrays (drives,) -> (drives, len(f_hz)).
 
-    P(s) = Ka/s^2 M1(s) M2(s) = Ka/s^2 + B/s + sum_i r_i/(s - p_i); each term is sampled
-    exactly with the ZOH and the delay Td, so the result equals ``hdd.plant`` (tested).
+    P(s) = Ka/s^2 M1(s) M2(s) in partial fractions, each term sampled exactly with the
+    ZOH and the delay Td (:func:`adaptive_servo.population.response`), so the result
+    equals ``hdd.plant`` (tested).
     """
+    from . import population
     f1_hz, f2_hz = _mode_arrays(f1_hz, f2_hz, xi1, xi2, Ts)
-    f = finite_array("f_hz", f_hz, ndim=1)
-    w1 = 2 * np.pi * f1_hz[:, None]
-    w2 = 2 * np.pi * f2_hz[:, None]
-    z1 = np.asarray(xi1, float)[:, None] * np.ones_like(w1)
-    z2 = np.asarray(xi2, float)[:, None] * np.ones_like(w2)
-    zinv = np.exp(-2j * np.pi * f * Ts)[None, :]
-    # double integrator Ka/s^2 with delay (closed form of eq. (2), position output)
-    g0 = np.array([(Ts - Td) ** 2 / 2, Ts - Td])
-    g1 = np.array([(2 * Ts - Td) * Td / 2, Td])
-    num = (g0[0] * zinv + g1[0] * zinv**2) * (1 - zinv) + Ts * zinv * (g0[1] * zinv + g1[1] * zinv**2)
-    rigid = Ka * num / (1 - zinv) ** 2
-    # 1/s term: B = -Ka (2 xi1/w1 + 2 xi2/w2), an integrator behind the same hold
-    B = -Ka * (2 * z1 / w1 + 2 * z2 / w2)
-    integ = B * ((Ts - Td) * zinv + Td * zinv**2) / (1 - zinv)
-    total = rigid + integ
-    for w, z, wo, zo in ((w1, z1, w2, z2), (w2, z2, w1, z1)):
-        for sign in (1, -1):
-            p = w * (-z + sign * 1j * np.sqrt(1 - z * z))
-            d_own = 2 * p + 2 * z * w                 # derivative of s^2 + 2 z w s + w^2 at p
-            d_other = p * p + 2 * zo * wo * p + wo * wo
-            r = Ka * w1**2 * w2**2 / (p * p * d_own * d_other)
-            total = total + _zoh_delay_term(p, r, zinv, Ts, Td)
-    return total
+    damping = np.column_stack([np.broadcast_to(xi1, f1_hz.shape), np.broadcast_to(xi2, f1_hz.shape)])
+    plants = population.from_product(np.column_stack([f1_hz, f2_hz]), damping, Ka, Ts, Td)
+    return population.response(plants, finite_array("f_hz", f_hz, ndim=1))
 
 
 def _continuous_actuator(f1_hz, f2_hz, xi1, xi2, Ka):
@@ -331,7 +305,7 @@ def tone_estimates(drives, tones_hz, bpf, estimator_model="derived", Ts=paper.TS
 
     Returns (lambda_star, corrected_hz, interior) arrays of shape (drives,).
     """
-    from . import estimator, experiment
+    from . import estimator
     tones = finite_array("tones_hz", tones_hz, ndim=1)
     P = plant_response(*drives.modes, tones, Ts=Ts)
     C = controller_response(tones, Ts=Ts, estimator_model=estimator_model)
