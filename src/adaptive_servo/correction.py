@@ -9,7 +9,7 @@ is refined by a parabola (:func:`parabolic_peak`).
 
 import numpy as np
 
-from . import hdd, lti
+from . import hdd
 from ._checks import below_nyquist, finite_array, positive
 
 
@@ -87,14 +87,9 @@ def corrected_estimate_hz(run, scenario, amplitude=1.0):
     Needs the tone grid to straddle the peak; returns the peak frequency in Hz.
     """
     from . import experiment
-    Ts = scenario.Ts
-    tones = np.asarray(scenario.tones_hz, float)
     pes = run.pes[run.settle:] / experiment.PES_COUNTS_PER_UNIT
-    T_tones = tone_responses(pes, tones, Ts, amplitude)
-    T_tones = T_tones * np.exp(-2j * np.pi * tones * Ts * run.settle)   # record starts at settle
-    C = lti.response_hz(hdd.controller(Ts=Ts), tones)
-    mode = np.abs(open_loop_from_closed(T_tones, C)) * (2 * np.pi * tones) ** 2
-    return float(parabolic_peak(tones, np.log(mode))[0])
+    loop = hdd.paper_loop(scenario.modes, Ts=scenario.Ts)
+    return corrected_from_pes(loop, pes, scenario.tones_hz, amplitude, start=run.settle)
 
 
 def corrected_from_pes(loop, pes, tones_hz, amplitude=1.0, start=0, with_interior=False):
