@@ -2,6 +2,9 @@
 format: jb-book
 root: book/intro
 parts:
+  - caption: "Using this book"
+    chapters:
+      - file: book/how_it_works
   - caption: "Part I: the adaptive notch (Kang & Kim)"
     chapters:
       - file: book/servo_loop
