@@ -18,6 +18,8 @@ def test_plant_response_equals_state_space_model():
     P = fleet.plant_response(F1, F2, XI, XI, f)
     for i in range(3):
         ref = lti.response_hz(hdd.plant(((F1[i], XI[i]), (F2[i], XI[i]))), f)
+        # two routes to the same sampled model differ by rounding, which the double
+        # integrator amplifies at low frequency (1/(w Ts)^2 ~ 1e3)
         assert np.max(np.abs(P[i] / ref - 1)) < 1e-10
 
 
@@ -61,7 +63,8 @@ def test_tone_estimates_equal_the_single_drive_experiment():
     from adaptive_servo import estimator, experiment
     drives = fleet.Fleet(np.array([7420.0, 6600.0]), np.array([10050.0, 9900.0]),
                          np.array([0.03, 0.02]), np.array([0.03, 0.04]), np.zeros(2))
-    lam, peak, interior = fleet.tone_estimates(drives, paper.TONES_MODE1_HZ, experiment.MODE1.bpf)
+    lam, peak, interior = fleet.tone_estimates(drives.plants(), hdd.controller(),
+                                               paper.TONES_MODE1_HZ, experiment.MODE1.bpf)
     for i in range(2):
         sc = dataclasses.replace(experiment.MODE1, modes=((drives.f1_hz[i], drives.xi1[i]),
                                                           (drives.f2_hz[i], drives.xi2[i])))
@@ -75,35 +78,55 @@ def test_tone_estimates_equal_the_single_drive_experiment():
 
 @pytest.mark.parametrize("model", ["derived", "printed"])
 def test_evaluate_equals_the_per_drive_functions(model):
+    """The generic engine (modal plants, any controller) against the physical model and
+    the paper's controller, drive by drive."""
     drives = fleet.Fleet(F1, F2, XI, XI, np.zeros(3))
     f = np.concatenate([np.geomspace(100, 4000, 300), np.linspace(4000, 11330, 1200)[1:]])
     wide = [fleet.fixed_notches(3, 7400.0, 1.0), fleet.fixed_notches(3, 10050.0, 1.0)]
-    out = fleet.evaluate(drives, {"none": [], "wide": wide}, f, estimator_model=model, chunk=2)
+    ctrl = hdd.controller(estimator_model=model)
+    out = fleet.evaluate(drives.plants(), ctrl, {"none": [], "wide": wide}, f, chunk=2)
     C = fleet.controller_response(f, estimator_model=model)
     for name, pairs in (("none", []), ("wide", wide)):
         L = C * fleet.plant_response(F1, F2, XI, XI, f)
         for b, a in pairs:
             L = L * lti.filter_response(b, a, f, paper.TS)
-        for key, ref in zip(("fc", "pm", "gm"), fleet.loop_metrics(L, f)):
-            assert np.array_equal(out[name][key], ref)
+        for key, ref in zip(("fc_hz", "pm_deg", "gm_db"), fleet.loop_metrics(L, f)):
+            assert np.allclose(getattr(out[name], key), ref, rtol=1e-9, atol=1e-9)
         rad = fleet.closed_loop_radius(F1, F2, XI, XI, pairs, estimator_model=model)
-        assert np.array_equal(out[name]["stable"], rad < 1)
-    assert not np.array_equal(fleet.evaluate(drives, {"none": []}, f)["none"]["pm"],
-                              out["none"]["pm"]) or model == "derived"
+        assert np.array_equal(out[name].stable, rad < 1)
+        peaks = [[20 * np.log10(np.abs(L[i, np.abs(f / fm - 1) < 0.03])).max()
+                  for fm in (F1[i], F2[i])] for i in range(3)]
+        assert np.allclose(out[name].peak_db, peaks, atol=1e-9)
+    assert not np.array_equal(fleet.evaluate(drives.plants(), hdd.controller(), {"none": []},
+                                             f)["none"].pm_deg,
+                              out["none"].pm_deg) or model == "derived"
+
+
+def test_evaluate_rejects_a_controller_at_another_rate():
+    drives = fleet.Fleet(F1, F2, XI, XI, np.zeros(3))
+    slow = control.ss([[0.5]], [[1.0]], [[1.0]], [[0.0]], dt=2 * paper.TS)
+    with pytest.raises(ValueError, match="controller.dt must equal"):
+        fleet.evaluate(drives.plants(), slow, {"none": []}, [100.0, 200.0])
 
 
 def test_margin_loss_thresholds():
-    r = {"stable": np.array([True, True, True, False]), "gm": np.array([5.0, 2.9, 5.0, 9.0]),
-         "pm": np.array([31.0, 40.0, 29.9, 40.0])}
+    z = np.zeros(4)
+    r = fleet.LoopMetrics(z, np.array([31.0, 40.0, 29.9, 40.0]), np.array([5.0, 2.9, 5.0, 9.0]),
+                          np.zeros((4, 2)), np.array([True, True, True, False]))
     assert list(fleet.margin_loss(r)) == [False, True, True, True]
     assert list(fleet.margin_loss(r, gm_min_db=2.0, pm_min_deg=25.0)) == [False, False, False, True]
 
 
-def test_batched_expm_equals_scipy():
-    import scipy.linalg
-    rng = np.random.default_rng(5)
-    M = rng.standard_normal((20, 7, 7)) * np.linspace(0.01, 4.0, 20)[:, None, None]
-    E = fleet._expm(M)
-    for i in range(20):
-        ref = scipy.linalg.expm(M[i])
-        assert np.max(np.abs(E[i] - ref)) < 1e-12 * max(1.0, np.max(np.abs(ref)))
+def test_plant_response_handles_equal_close_and_overdamped_modes():
+    """The physical-coordinate evaluation against hdd's state-space model where a
+    partial-fraction form divides by the modes' separation."""
+    f = np.linspace(50.0, 11000.0, 400)
+    for (fa, xa), (fb, xb) in (((7400.0, 0.03), (7400.0, 0.03)),
+                               ((7400.0, 0.03), (7400.0 * (1 + 1e-6), 0.03)),
+                               ((7400.0, 1.0), (10050.0, 0.03)),
+                               ((7400.0, 2.5), (10050.0, 1.2))):
+        ref = lti.response_hz(hdd.plant(((fa, xa), (fb, xb))), f)
+        got = fleet.plant_response([fa], [fb], xa, xb, f)[0]
+        assert np.max(np.abs(got / ref - 1)) < 1e-12
+
+

@@ -23,8 +23,8 @@ def test_product_form_equals_paper_fleet_responses(drives):
     plants = population.from_product(np.column_stack([f1, f2]), np.column_stack([xi1, xi2]),
                                      paper.KA, TS, TD)
     f = np.linspace(50.0, 11000.0, 300)
-    ref = fleet.plant_response(f1, f2, xi1, xi2, f)
-    assert np.max(np.abs(population.response(plants, f) / ref - 1)) < 1e-9
+    ref = fleet.plant_response(f1, f2, xi1, xi2, f)       # physical coordinates
+    assert np.max(np.abs(population.response(plants, f) / ref - 1)) < 1e-10
     one = lti.response_hz(hdd.plant(((f1[0], xi1[0]), (f2[0], xi2[0]))), f)
     assert np.max(np.abs(population.response(plants, f)[0] / one - 1)) < 1e-9
 

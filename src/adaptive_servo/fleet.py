@@ -1,18 +1,21 @@
-"""Many drives at once: the loop of :mod:`adaptive_servo.hdd` vectorised over a fleet.
+"""Many drives at once: notch strategies evaluated over a population, vectorised.
 
-Every drive has its own pair of resonance modes; controller, sampling and delay are
-shared.  Plant responses are computed exactly (ZOH with the computation delay) from a
-partial-fraction expansion of model (5), so 10,000 drives cost a few array operations
-instead of 10,000 state-space objects; closed-loop stability comes from the eigenvalues
-of the assembled closed-loop matrices, batched.
+:func:`evaluate`, :func:`tone_estimates` and :func:`margin_loss` take any population of
+modal plants (:class:`adaptive_servo.population.ModalPlants`) and any SISO discrete
+controller: frequency responses cost a few array operations per drive, stability comes
+from the eigenvalues of the batched interconnection, and no controller's state layout is
+assumed.  The rest is the Part III study's population of paper 1's drives: :func:`draw`
+makes a :class:`Fleet` of model (5) drives; :func:`closed_loop_system` gives their closed
+loops in the model's physical coordinates, which a simulation with drifting modes needs.
 """
 
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.linalg
 
-from . import correction, hdd, notch, paper
-from ._checks import finite, finite_array, in_range
+from . import correction, hdd, notch, paper, population
+from ._checks import finite, finite_array, in_range, positive
 from .lti import filter_response, response_hz
 
 
@@ -37,15 +40,22 @@ def _mode_arrays(f1_hz, f2_hz, xi1, xi2, Ts):
 def plant_response(f1_hz, f2_hz, xi1, xi2, f_hz, Ka=paper.KA, Ts=paper.TS, Td=paper.TD):
     """P(e^{j w Ts}) of model (5) for many drives: arrays (drives,) -> (drives, len(f_hz)).
 
-    P(s) = Ka/s^2 M1(s) M2(s) in partial fractions, each term sampled exactly with the
-    ZOH and the delay Td (:func:`adaptive_servo.population.response`), so the result
-    equals ``hdd.plant`` (tested).
+    Evaluated from the sampled state space in physical coordinates (ZOH with the delay
+    Td, eq. (2)), C (zI - A)^-1 B, so equal or close modes and dampings >= 1 need no
+    special care (a partial-fraction form divides by the modes' separation).  It equals
+    ``hdd.plant`` (tested); :func:`adaptive_servo.population.response` is the faster
+    modal route for well-separated underdamped modes.
     """
-    from . import population
     f1_hz, f2_hz = _mode_arrays(f1_hz, f2_hz, xi1, xi2, Ts)
-    damping = np.column_stack([np.broadcast_to(xi1, f1_hz.shape), np.broadcast_to(xi2, f1_hz.shape)])
-    plants = population.from_product(np.column_stack([f1_hz, f2_hz]), damping, Ka, Ts, Td)
-    return population.response(plants, finite_array("f_hz", f_hz, ndim=1))
+    f = finite_array("f_hz", f_hz, ndim=1)
+    A, B, C = _sampled_plant(f1_hz, f2_hz, xi1, xi2, positive("Ka", Ka), Ts, Td)
+    z = np.exp(2j * np.pi * f * Ts)
+    eye = np.eye(A.shape[1])
+    out = np.empty((len(f1_hz), f.size), complex)
+    for k, zk in enumerate(z):               # one batched solve per frequency
+        x = np.linalg.solve(zk * eye - A, B[:, :, None])[:, :, 0]
+        out[:, k] = np.einsum("ni,ni->n", C, x)
+    return out
 
 
 def _continuous_actuator(f1_hz, f2_hz, xi1, xi2, Ka):
@@ -67,115 +77,68 @@ def _continuous_actuator(f1_hz, f2_hz, xi1, xi2, Ka):
     return A, Bv
 
 
-def _expm(M, order=18):
-    """Matrix exponential of a batch of small matrices (n, m, m), vectorised.
-
-    Scaling and squaring: M / 2^s has norm <= 1/2, where the Taylor series of the given
-    order is exact to below double precision (0.5^19 / 19! ~ 2e-23), then s squarings.
-    """
-    norm = np.max(np.abs(M).sum(axis=-1), axis=-1).max(initial=0.0)
-    s = max(0, int(np.ceil(np.log2(norm / 0.5)))) if norm > 0.5 else 0
-    X = M / 2.0**s
-    E = np.broadcast_to(np.eye(M.shape[-1]), M.shape).copy()
-    term = E.copy()
-    for k in range(1, order + 1):
-        term = term @ X / k
-        E += term
-    for _ in range(s):
-        E = E @ E
-    return E
-
-
 def _zoh_pairs(A, Bv, tau):
+    """(e^{A tau}, int_0^tau e^{A s} ds Bv) per drive, from one augmented exponential.
+    scipy's batched expm, because the physical states are badly scaled (entries from 1
+    to w^2 ~ 4e9) and a plain scaled Taylor series loses digits on them."""
     n, m = A.shape[0], A.shape[1]
     M = np.zeros((n, m + 1, m + 1))
     M[:, :m, :m] = A * tau
     M[:, :m, m] = Bv * tau
-    E = _expm(M)
+    E = scipy.linalg.expm(M)
     return E[:, :m, :m], E[:, :m, m]
 
 
-def _notch_ss(b, a):
-    """Controllable canonical form of a biquad in powers of z^-1 (batched over drives)."""
-    b = np.asarray(b, float)
-    a = np.asarray(a, float)
-    n = b.shape[0]
-    A = np.zeros((n, 2, 2))
-    A[:, 0, :] = -a[:, 1:]
-    A[:, 1, 0] = 1
-    Bv = np.zeros((n, 2))
-    Bv[:, 0] = 1
-    Cv = b[:, 1:] - b[:, :1] * a[:, 1:]
-    return A, Bv, Cv, b[:, 0]
-
-
 def closed_loop_system(f1_hz, f2_hz, xi1, xi2, notches=(), Ka=paper.KA, Ts=paper.TS, Td=paper.TD,
-                       estimator_model="derived"):
-    """Closed-loop state-space matrices of each drive, batched.
+                       estimator_model="derived", controller=None):
+    """Closed-loop state-space matrices of each drive of model (5), batched, in the
+    model's physical coordinates (so a simulation may switch a drive's modes and keep
+    its state: :func:`adaptive_servo.experiment.simulate_drift`).
 
-    ``estimator_model`` selects the controller's form of eq. (2) (see
-    :func:`adaptive_servo.hdd.controller`: "derived" or "printed").
+    ``controller`` defaults to paper 1's (3)/(4) with the form of eq. (2) that
+    ``estimator_model`` names ("derived" or "printed", :func:`adaptive_servo.hdd.controller`);
+    any SISO discrete controller at ``Ts`` may be given instead.  ``notches``: (b, a)
+    pairs, each of shape (3,) or (drives, 3), between controller and plant.
 
-    State: plant (6), previous plant input (1), controller (4), notch states (2 each).
-    Inputs: excitation e added to the plant input after the notches, and output noise d
-    added to the measured position.  Returns (M, Be, Bd, Cp, Dp) with
-    z(k+1) = M z(k) + Be e(k) + Bd d(k) and PES(k) = Cp z(k) + Dp d(k).
+    State: plant (6: p2, p2', p1, p1', x, v), previous plant input (1), then the
+    controller's and the notches' states.  Returns (M, Be, Bd, Cp, Dp) of
+    :func:`adaptive_servo.population.closed_loop`.
     """
     f1_hz, f2_hz = _mode_arrays(f1_hz, f2_hz, xi1, xi2, Ts)
-    return _assemble(_sampled_plant(f1_hz, f2_hz, xi1, xi2, Ka, Ts, Td), notches, Ka, Ts, Td,
-                     estimator_model)
+    if controller is None:
+        controller = hdd.controller(Ts=Ts, Td=Td, Ka=Ka, estimator_model=estimator_model)
+    return population.closed_loop(_sampled_plant(f1_hz, f2_hz, xi1, xi2, Ka, Ts, Td),
+                                  with_notches(controller, notches, len(f1_hz), Ts))
+
+
+def with_notches(controller, notches, n, Ts=None):
+    """``controller`` followed by each notch (b, a) of ``notches`` (each of shape (k,) or
+    (n, k)), as batched (A, B, C, D) for n drives
+    (:func:`adaptive_servo.population.series_with_filters`); ``Ts``, when given, is the
+    sampling period the controller must have."""
+    if Ts is not None:
+        population._check_controller(controller, Ts)
+    n = int(in_range("n", n, 1, 10**7))
+    for b, a in notches:
+        controller = population.series_with_filters(controller, b, a, n)
+    return controller
 
 
 def _sampled_plant(f1_hz, f2_hz, xi1, xi2, Ka, Ts, Td):
-    """(Phi, G0, G1) of each drive's plant (5) sampled with ZOH and delay Td, eq. (2)."""
+    """Batched (A, B, C) of plant (5) sampled with ZOH and delay Td, eq. (2): the
+    physical states, then the previous input (the delay state)."""
     A, Bv = _continuous_actuator(f1_hz, f2_hz, xi1, xi2, Ka)
     Phi, _ = _zoh_pairs(A, Bv, Ts)
     Phi_rest, G0 = _zoh_pairs(A, Bv, Ts - Td)
     _, Gd = _zoh_pairs(A, Bv, Td)
-    return Phi, G0, np.einsum("nij,nj->ni", Phi_rest, Gd)
-
-
-def _assemble(sampled, notches, Ka, Ts, Td, estimator_model):
-    """Closed-loop matrices (see :func:`closed_loop_system`) from the sampled plants."""
-    Phi, G0, G1 = sampled
-    n = Phi.shape[0]
-    Cy = np.zeros(6)
-    Cy[4] = 1.0
-    ctrl = hdd.controller(Ts=Ts, Td=Td, Ka=Ka, estimator_model=estimator_model)
-    Ac, Bc, Cc, Dc = (np.asarray(m, float) for m in (ctrl.A, ctrl.B, ctrl.C, ctrl.D))
-    blocks = [_notch_ss(np.broadcast_to(b, (n, 3)), np.broadcast_to(a, (n, 3))) for b, a in notches]
-    size = 11 + 2 * len(blocks)
-    M = np.zeros((n, size, size))
-    # u = U z + Ud d: controller output through the notch chain (pes = -Cy x - d)
-    U = np.zeros((n, size))
-    U[:, 7:11] = Cc[0]
-    U[:, :6] = -Dc[0, 0] * Cy
-    Ud = np.full(n, -Dc[0, 0])
-    Bd = np.zeros((n, size))
-    Bd[:, 7:11] = -Bc[:, 0]
-    for k, (An, Bn, Cn, Dn) in enumerate(blocks):
-        idx = slice(11 + 2 * k, 13 + 2 * k)
-        M[:, idx, idx] = An
-        M[:, idx, :] += Bn[:, :, None] * U[:, None, :]
-        Bd[:, idx] += Bn * Ud[:, None]
-        U = U * Dn[:, None]
-        Ud = Ud * Dn
-        U[:, idx] += Cn
-    # plant with delay state s = u_{k-1} + e_{k-1}
-    M[:, :6, :6] += Phi
-    M[:, :6, 6] += G1
-    M[:, :6, :] += G0[:, :, None] * U[:, None, :]
-    M[:, 6, :] = U
-    Be = np.zeros((n, size))
-    Be[:, :6] = G0
-    Be[:, 6] = 1.0
-    Bd[:, :6] += G0 * Ud[:, None]
-    Bd[:, 6] += Ud
-    M[:, 7:11, 7:11] += Ac
-    M[:, 7:11, :6] += -Bc[:, 0][None, :, None] * Cy[None, None, :]
-    Cp = np.zeros((n, size))
-    Cp[:, :6] = -Cy
-    return M, Be, Bd, Cp, np.full(n, -1.0)
+    n = len(f1_hz)
+    Ad = np.zeros((n, 7, 7))
+    Ad[:, :6, :6] = Phi
+    Ad[:, :6, 6] = np.einsum("nij,nj->ni", Phi_rest, Gd)
+    Bd = np.concatenate([G0, np.ones((n, 1))], axis=1)
+    Cd = np.zeros((n, 7))
+    Cd[:, 4] = 1.0
+    return Ad, Bd, Cd
 
 
 def closed_loop_radius(f1_hz, f2_hz, xi1, xi2, notches=(), Ka=paper.KA, Ts=paper.TS, Td=paper.TD,
@@ -186,11 +149,7 @@ def closed_loop_radius(f1_hz, f2_hz, xi1, xi2, notches=(), Ka=paper.KA, Ts=paper
     ``estimator_model``: the controller's form of eq. (2), "derived" or "printed".
     """
     M = closed_loop_system(f1_hz, f2_hz, xi1, xi2, notches, Ka, Ts, Td, estimator_model)[0]
-    return _radius(M)
-
-
-def _radius(M):
-    return np.max(np.abs(np.linalg.eigvals(M)), axis=1)
+    return population.spectral_radius(M)
 
 
 def loop_metrics(L, f_hz):
@@ -261,6 +220,11 @@ class Fleet:
         """(f1_hz, f2_hz, xi1, xi2), the arguments of :func:`plant_response`."""
         return self.f1_hz, self.f2_hz, self.xi1, self.xi2
 
+    def plants(self, Ka=paper.KA, Ts=paper.TS, Td=paper.TD):
+        """The drives' plants (5) as :class:`adaptive_servo.population.ModalPlants`."""
+        return population.from_product(np.column_stack([self.f1_hz, self.f2_hz]),
+                                       np.column_stack([self.xi1, self.xi2]), Ka, Ts, Td)
+
 
 def draw(n, seed=0, spread=0.1, temp_range_c=(0.0, 60.0), temp_coeff=-0.001,
          damping=(0.015, 0.045), nominal_hz=(paper.MODE1_HZ_ESTIMATED, paper.MODE2_HZ_ESTIMATED),
@@ -294,11 +258,13 @@ def draw(n, seed=0, spread=0.1, temp_range_c=(0.0, 60.0), temp_coeff=-0.001,
     return Fleet(f1, f2, xi1, xi2, temp)
 
 
-def tone_estimates(drives, tones_hz, bpf, estimator_model="derived", Ts=paper.TS):
+def tone_estimates(plants, controller, tones_hz, bpf):
     """Both estimators of each drive's mode from a noise-free closed-loop tone experiment.
 
-    The paper's lambda* (21) weights the tones (10) by abs(P S)^2 abs(H_BPF)^2 (the
-    steady state (11) through the band-pass filter (12)); the corrected estimator
+    ``plants``: :class:`adaptive_servo.population.ModalPlants`; ``controller``: a SISO
+    discrete system at ``plants.Ts`` (reads the PES, commands the plant input).  The
+    paper's lambda* (21) weights the tones (10) by abs(P S)^2 abs(H_BPF)^2 (the steady
+    state (11) through the band-pass filter (12)); the corrected estimator
     (:func:`adaptive_servo.correction.corrected_estimate_hz`, noise-free, so P is
     recovered exactly) locates the peak of abs(w^2 P) on the tone grid.  A peak at an end
     of the grid is no estimate; there the corrected estimator falls back to lambda*.
@@ -306,14 +272,15 @@ def tone_estimates(drives, tones_hz, bpf, estimator_model="derived", Ts=paper.TS
     Returns (lambda_star, corrected_hz, interior) arrays of shape (drives,).
     """
     from . import estimator
+    population._check_controller(controller, plants.Ts)
     tones = finite_array("tones_hz", tones_hz, ndim=1)
-    P = plant_response(*drives.modes, tones, Ts=Ts)
-    C = controller_response(tones, Ts=Ts, estimator_model=estimator_model)
-    amp = np.abs(P / (1 + C * P)) * np.abs(filter_response(*bpf, tones, Ts))
-    cosw = np.cos(2 * np.pi * tones * Ts)
+    P = population.response(plants, tones)
+    C = response_hz(controller, tones)
+    amp = np.abs(P / (1 + C * P)) * np.abs(filter_response(*bpf, tones, plants.Ts))
+    cosw = np.cos(2 * np.pi * tones * plants.Ts)
     lam = (amp**2 @ cosw) / (amp**2).sum(axis=1)
     peak, interior = correction.parabolic_peak(tones, np.log(np.abs(P) * (2 * np.pi * tones) ** 2))
-    peak = np.where(interior, peak, estimator.frequency_hz(lam, Ts))
+    peak = np.where(interior, peak, estimator.frequency_hz(lam, plants.Ts))
     return lam, peak, interior
 
 
@@ -324,45 +291,69 @@ def fixed_notches(n, f_hz, xi, depth_db=paper.NOTCH_DEPTH_DB, Ts=paper.TS):
     return np.broadcast_to(b, (n, 3)), np.broadcast_to(a, (n, 3))
 
 
-def evaluate(drives, strategies, f_hz, estimator_model="derived", chunk=1000, Ts=paper.TS):
-    """Loop metrics of every drive under every notch strategy.
+@dataclass(frozen=True)
+class LoopMetrics:
+    """Loop metrics of every drive under one notch strategy (arrays over the drives):
+    crossover [Hz], phase margin [deg], gain margin above crossover [dB]
+    (:func:`loop_metrics`), the largest loop gain [dB] within 3 % of each mode
+    (drives, modes), and closed-loop stability."""
 
-    ``strategies`` maps a name to a sequence of (b, a) notch arrays of shape (drives, 3).
-    Each drive's plant response on the grid ``f_hz`` is computed once and shared by the
-    strategies.  Returns {name: {"fc", "pm", "gm", "peak1", "peak2", "stable"}}: crossover
-    [Hz], phase margin [deg], gain margin [dB] (:func:`loop_metrics`), the largest loop
-    gain [dB] within 3 % of each mode, and closed-loop stability (:func:`closed_loop_radius`).
+    fc_hz: np.ndarray
+    pm_deg: np.ndarray
+    gm_db: np.ndarray
+    peak_db: np.ndarray
+    stable: np.ndarray
+
+    def subset(self, n):
+        """The metrics of the first ``n`` drives."""
+        n = int(in_range("n", n, 1, len(self.stable)))
+        return LoopMetrics(self.fc_hz[:n], self.pm_deg[:n], self.gm_db[:n],
+                           self.peak_db[:n], self.stable[:n])
+
+
+def evaluate(plants, controller, strategies, f_hz, chunk=1000):
+    """:class:`LoopMetrics` of every drive of ``plants`` with ``controller`` under every
+    notch strategy.
+
+    ``plants``: :class:`adaptive_servo.population.ModalPlants`; ``controller``: a SISO
+    discrete system at ``plants.Ts``; ``strategies`` maps a name to a sequence of (b, a)
+    notch arrays of shape (drives, k) or (k,), placed between controller and plant.  Each
+    chunk's plant responses on the grid ``f_hz`` are computed once and shared by the
+    strategies; stability comes from the eigenvalues of the interconnection
+    (:func:`adaptive_servo.population.closed_loop_radius`).  Returns {name: LoopMetrics}.
     """
+    population._check_controller(controller, plants.Ts)
     f = finite_array("f_hz", f_hz, ndim=1)
     chunk = int(in_range("chunk", chunk, 1, 10**6))
-    n = len(drives)
-    C = controller_response(f, Ts=Ts, estimator_model=estimator_model)
-    keys = ("fc", "pm", "gm", "peak1", "peak2")
-    out = {name: {k: np.empty(n) for k in keys} for name in strategies}
+    n, Ts = len(plants), plants.Ts
+    C = response_hz(controller, f)
+    modes = plants.mode_hz
+    cols = {name: {k: [] for k in LoopMetrics.__dataclass_fields__} for name in strategies}
     for lo in range(0, n, chunk):
-        sl = slice(lo, lo + chunk)
-        f1, f2, xi1, xi2 = (m[sl] for m in drives.modes)
-        PC = C * plant_response(f1, f2, xi1, xi2, f, Ts=Ts)
-        near = [np.abs(f[None, :] / fm[:, None] - 1) < 0.03 for fm in (f1, f2)]
+        part = plants.rows(lo, lo + chunk)
+        m = len(part)
+        PC = C * population.response(part, f)
+        near = np.abs(f[None, None, :] / modes[lo:lo + m, :, None] - 1) < 0.03
         for name, pairs in strategies.items():
+            pairs = [(np.broadcast_to(b, (n, np.shape(b)[-1]))[lo:lo + m],
+                      np.broadcast_to(a, (n, np.shape(a)[-1]))[lo:lo + m]) for b, a in pairs]
             L = PC
             for b, a in pairs:
-                L = L * filter_response(b[sl], a[sl], f, Ts)
-            r = out[name]
-            r["fc"][sl], r["pm"][sl], r["gm"][sl] = loop_metrics(L, f)
+                L = L * filter_response(b, a, f, Ts)
+            c = cols[name]
+            for key, v in zip(("fc_hz", "pm_deg", "gm_db"), loop_metrics(L, f)):
+                c[key].append(v)
             g = 20 * np.log10(np.abs(L))
-            r["peak1"][sl], r["peak2"][sl] = (np.where(m, g, -np.inf).max(axis=1) for m in near)
-    sampled = _sampled_plant(*_mode_arrays(*drives.modes, Ts), drives.xi1, drives.xi2,
-                             paper.KA, Ts, paper.TD)
-    for name, pairs in strategies.items():
-        M = _assemble(sampled, list(pairs), paper.KA, Ts, paper.TD, estimator_model)[0]
-        out[name]["stable"] = _radius(M) < 1
-    return out
+            c["peak_db"].append(np.where(near, g[:, None, :], -np.inf).max(axis=2))
+            ctrl = with_notches(controller, pairs, m, Ts)
+            c["stable"].append(population.closed_loop_radius(part, ctrl) < 1)
+    return {name: LoopMetrics(**{k: np.concatenate(v) for k, v in c.items()})
+            for name, c in cols.items()}
 
 
-def margin_loss(result, gm_min_db=3.0, pm_min_deg=30.0):
+def margin_loss(metrics, gm_min_db=3.0, pm_min_deg=30.0):
     """Drives that lose margin: unstable, or gain margin below ``gm_min_db``, or phase
-    margin below ``pm_min_deg`` (boolean array; ``result`` is one entry of :func:`evaluate`)."""
+    margin below ``pm_min_deg`` (boolean array; ``metrics`` is a :class:`LoopMetrics`)."""
     gm_min_db = finite("gm_min_db", gm_min_db)
     pm_min_deg = in_range("pm_min_deg", pm_min_deg, 0.0, 90.0)
-    return ~result["stable"] | (result["gm"] < gm_min_db) | (result["pm"] < pm_min_deg)
+    return ~metrics.stable | (metrics.gm_db < gm_min_db) | (metrics.pm_deg < pm_min_deg)

@@ -17,7 +17,7 @@ import control
 import numpy as np
 
 from ._checks import finite_array, in_range, positive
-from .lti import ss_arrays
+from .lti import sampling_period, ss_arrays
 
 
 @dataclass(frozen=True)
@@ -54,8 +54,20 @@ class ModalPlants:
     def subset(self, n):
         """The first ``n`` drives."""
         n = int(in_range("n", n, 1, len(self)))
-        return ModalPlants(self.rigid[:n], self.integrator[:n], self.poles[:n],
-                           self.residues[:n], self.Ts, self.Td)
+        return self.rows(0, n)
+
+    def rows(self, start, stop):
+        """Drives ``start`` to ``stop - 1`` (a chunk of the population)."""
+        sl = slice(int(start), int(stop))
+        return ModalPlants(self.rigid[sl], self.integrator[sl], self.poles[sl],
+                           self.residues[sl], self.Ts, self.Td)
+
+    @property
+    def mode_hz(self):
+        """Undamped frequency of every mode [Hz], (drives, modes): the poles in the upper
+        half plane, in the order the constructors store them."""
+        upper = self.poles[:, np.imag(self.poles[0]) > 0]
+        return np.abs(upper) / (2 * np.pi)
 
 
 def _mode_poles(f_hz, damping):
@@ -168,6 +180,14 @@ def state_space(plants):
     return A, B, C
 
 
+def _check_controller(controller, Ts):
+    """A control system must be discrete at the plants' sampling period."""
+    if isinstance(controller, (control.StateSpace, control.TransferFunction)):
+        dt = sampling_period(controller)
+        if not np.isclose(dt, Ts, rtol=1e-9, atol=0.0):
+            raise ValueError(f"controller.dt must equal the plants' Ts = {Ts!r}, got {dt!r}")
+
+
 def _controller_arrays(controller, n):
     """(A, B, C, D) of a SISO discrete controller, batched to n drives (or passed through
     if already batched: A (n, q, q), B (n, q), C (n, q), D (n,))."""
@@ -210,21 +230,55 @@ def series_with_filters(controller, b, a, n):
     return A, B, C, Dn * Dk
 
 
+def closed_loop(plant_arrays, controller):
+    """Batched closed-loop matrices of plants (A, B, C) with ``controller``.
+
+    ``plant_arrays``: A (n, k, k), B (n, k), C (n, k), no direct term (a sampled plant
+    with its computation delay has none), e.g. from :func:`state_space`; ``controller``
+    reads the PES and commands the plant input (a SISO discrete system or batched
+    (A, B, C, D) from :func:`series_with_filters`).  The excitation e is added to the
+    plant input after the controller and its filters; the output noise d to the measured
+    position, so PES = -(y + d).  Returns (M, Be, Bd, Cpes, Dpes) with
+    z(k+1) = M z(k) + Be e(k) + Bd d(k), PES(k) = Cpes z(k) + Dpes d(k); the state is the
+    plant's followed by the controller's.  Only the matrices are used: nothing here knows
+    how either state vector is laid out.
+    """
+    Ap, Bp, Cp = (np.asarray(x) for x in plant_arrays)
+    if Ap.ndim != 3 or Ap.shape[1] != Ap.shape[2] or Bp.shape != Ap.shape[:2] \
+            or Cp.shape != Ap.shape[:2]:
+        raise ValueError("plant_arrays must be A (n, k, k), B (n, k), C (n, k), got shapes "
+                         f"{Ap.shape}, {Bp.shape}, {Cp.shape}")
+    n, k = Bp.shape
+    Ak, Bk, Ck, Dk = _controller_arrays(controller, n)
+    q = Ak.shape[1]
+    dtype = np.result_type(Ap, Ak, float)
+    M = np.zeros((n, k + q, k + q), dtype)
+    M[:, :k, :k] = Ap - Dk[:, None, None] * Bp[:, :, None] * Cp[:, None, :]
+    M[:, :k, k:] = Bp[:, :, None] * Ck[:, None, :]
+    M[:, k:, :k] = -Bk[:, :, None] * Cp[:, None, :]
+    M[:, k:, k:] = Ak
+    Be = np.concatenate([Bp, np.zeros((n, q), dtype)], axis=1)
+    Bd = np.concatenate([-Dk[:, None] * Bp, -Bk], axis=1)
+    Cpes = np.concatenate([-Cp, np.zeros((n, q), dtype)], axis=1)
+    return M, Be, Bd, Cpes, np.full(n, -1.0)
+
+
+def spectral_radius(M):
+    """Largest eigenvalue modulus of each matrix of a batch (n, m, m)."""
+    M = np.asarray(M)
+    if M.ndim != 3 or M.shape[1] != M.shape[2] or not np.isfinite(M).all():
+        raise ValueError(f"M must be a finite batch of square matrices (n, m, m), got shape "
+                         f"{M.shape}")
+    return np.max(np.abs(np.linalg.eigvals(M)), axis=1)
+
+
 def closed_loop_radius(plants, controller):
     """Spectral radius of each drive's closed loop with ``controller`` (< 1: stable).
 
     ``controller`` reads the PES = -y and commands the plant input: a SISO discrete
     control system (one for all drives) or batched (A, B, C, D) from
-    :func:`series_with_filters`.  The interconnection is built from the matrices alone:
-    A_cl = [[Ap - Bp Dk Cp, Bp Ck], [-Bk Cp, Ak]].
+    :func:`series_with_filters`.  The interconnection is built from the matrices alone
+    (:func:`closed_loop`): A_cl = [[Ap - Bp Dk Cp, Bp Ck], [-Bk Cp, Ak]].
     """
-    Ap, Bp, Cp = state_space(plants)
-    n = len(plants)
-    Ak, Bk, Ck, Dk = _controller_arrays(controller, n)
-    k, q = Ap.shape[1], Ak.shape[1]
-    M = np.zeros((n, k + q, k + q), complex)
-    M[:, :k, :k] = Ap - Dk[:, None, None] * Bp[:, :, None] * Cp[:, None, :]
-    M[:, :k, k:] = Bp[:, :, None] * Ck[:, None, :]
-    M[:, k:, :k] = -Bk[:, :, None] * Cp[:, None, :]
-    M[:, k:, k:] = Ak
-    return np.max(np.abs(np.linalg.eigvals(M)), axis=1)
+    _check_controller(controller, plants.Ts)
+    return spectral_radius(closed_loop(state_space(plants), controller)[0])
