@@ -4,7 +4,9 @@ A page fails if it logs a JavaScript error, an image does not load, a math eleme
 left unrendered by MathJax (or rendered as an error), an output shows raw Markdown table
 text (``| a | b |``) or a stray repr (``True``, ``None``, ``<Figure ...>``), an output area
 is empty, an output image has no numbered caption, a solution shows no executed output,
-or a code block, output, table or equation is wider than its column.  A full-page
+an output image has fewer than 1.8 pixels per displayed pixel (figures are sent at
+twice their displayed size for projectors; SVG passes), or a code block, output, table
+or equation is wider than its column.  A full-page
 screenshot of every page is written to _build/screenshots/.  Run by `make check-html`
 after `make book`.
 """
@@ -39,6 +41,12 @@ const empty = outputs.filter(o => !text(o) && !o.querySelector('img, svg, table,
 const out_imgs = Array.from(document.querySelectorAll('.cell_output img, figure img'));
 const uncaptioned = out_imgs.filter(i => { const f = i.closest('figure');
   return !(f && f.querySelector('figcaption .caption-number')); }).length;
+// projector resolution: a raster image needs >= 1.8 pixels per displayed pixel; an image
+// in a closed drop-down has no layout, so its width attribute is what it will show at
+const shown_width = i => i.clientWidth || parseFloat(i.getAttribute('width')) || i.naturalWidth;
+const lowres = out_imgs.filter(i => !/\.svg([?#]|$)/i.test(i.currentSrc || i.src))
+  .filter(i => i.naturalWidth < 1.8 * shown_width(i))
+  .map(i => `${(i.currentSrc || i.src).split('/').pop().slice(0, 12)}: ${i.naturalWidth} px shown at ${shown_width(i)}`);
 const solutions = Array.from(document.querySelectorAll('.solution'));
 const empty_solutions = solutions.filter(s => !s.querySelector('.cell_output')).length;
 const wide = [];
@@ -48,6 +56,7 @@ for (const e of document.querySelectorAll('article pre, article .cell_output, ar
 }
 return {images: imgs.length, bad_imgs: bad_imgs, maths: maths.length, unrendered: unrendered, math_errors: errors,
         raw_tables: raw_tables, stray: stray, empty: empty, figures: out_imgs.length, uncaptioned: uncaptioned,
+        lowres: lowres,
         solutions: solutions.length, empty_solutions: empty_solutions, wide: wide,
         height: document.documentElement.scrollHeight};
 """
@@ -131,6 +140,9 @@ def main():
                               ("empty_solutions", "solutions without executed output")):
                 if state[key]:
                     problems.append(f"{state[key]} {what}")
+            if state["lowres"]:
+                problems.append(f"{len(state['lowres'])} output images below 1.8 pixels per displayed "
+                                f"pixel (not retina), e.g. {state['lowres'][:3]}")
             if state["wide"]:
                 problems.append(f"{len(state['wide'])} elements wider than their column, e.g. {state['wide'][:3]}")
             for key in totals:

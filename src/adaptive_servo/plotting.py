@@ -1,6 +1,10 @@
 """The few figure helpers every chapter shares, so all figures look alike.
 
 Only presentation lives here; every number drawn is computed by the other modules.
+Figures are meant to be read on a projector as well as on a screen: labels and legends
+are set large enough for that, and inside Jupyter (and so in the built book) figures
+are sent as PNG at twice the pixel density of their displayed size ("retina"), so they
+stay sharp when a browser or a projector scales them up.
 """
 
 import matplotlib.pyplot as plt
@@ -13,15 +17,47 @@ STYLE = {
     "grid.alpha": 0.35,
     "axes.spines.top": False,
     "axes.spines.right": False,
-    "font.size": 10,
-    "legend.fontsize": 9,
-    "lines.linewidth": 1.4,
+    "font.size": 11,
+    "axes.labelsize": 11,
+    "axes.titlesize": 11.5,
+    "xtick.labelsize": 10,
+    "ytick.labelsize": 10,
+    "legend.fontsize": 10,
+    "lines.linewidth": 1.5,
 }
+"""The book's matplotlib settings; at figure.dpi 100 a 7-inch figure is 700 CSS pixels
+wide, about the book's column, so 10-11 pt text stays legible on a projector."""
+
+PIXEL_DENSITY = 2
+"""Pixels per CSS pixel of the PNGs a chapter sends (IPython's "retina" format)."""
+
+
+def _retina_inline_figures():
+    """Send inline figures as PNG at :data:`PIXEL_DENSITY` times their displayed size.
+
+    IPython's retina format renders at twice figure.dpi and tags the image with its
+    displayed width and height (myst-nb copies them into the <img>), so the figure keeps
+    its size on the page with four times the pixels.  Setting the inline backend's
+    default as well covers a backend that is activated only at the first figure.
+    Returns False outside IPython (scripts, tests), where nothing changes.
+    """
+    try:
+        from IPython import get_ipython
+        from matplotlib_inline.backend_inline import InlineBackend, set_matplotlib_formats
+    except ImportError:
+        return False
+    if get_ipython() is None:
+        return False
+    InlineBackend.instance().figure_formats = {"retina"}
+    set_matplotlib_formats("retina")
+    return True
 
 
 def use_book_style():
-    """Apply the book's matplotlib style (call once at the top of a chapter)."""
+    """Apply the book's matplotlib style and, inside Jupyter, the retina PNG output
+    (call once at the top of a chapter)."""
     plt.rcParams.update(STYLE)
+    _retina_inline_figures()
 
 
 def bode_axes(title=None):
