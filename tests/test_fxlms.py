@@ -1,5 +1,6 @@
 """FXLMS disturbance compensation, M. S. Kang (2003), eqs. (1)-(29)."""
 
+import control
 import numpy as np
 import pytest
 
@@ -19,7 +20,7 @@ def models():
 def test_two_tap_compensator_equals_minus_gd_over_gu(models):
     Gu, Gd, _, _ = models
     for f in (5.0, 48.0, 120.0, 250.0):
-        d0, d1 = fxlms.ideal_compensator(Gu, Gd, f, T)
+        d0, d1 = fxlms.ideal_compensator(Gu, Gd, f)
         H = -lti.response_hz(Gd, f) / lti.response_hz(Gu, f)
         assert abs(d0 + d1 * np.exp(-2j * np.pi * f * T) - H) < 1e-12 * abs(H)
 
@@ -89,7 +90,7 @@ def test_q2_is_eigenvalue_of_the_rank_one_update(models):
 def test_simulation_follows_error_dynamics_9_for_small_steps(models):
     """eps(k+1) = [I - mu x {P x^T}] eps(k) with P x^T from (10), against the full loop."""
     Gu, Gd, _, GB = models
-    W = np.array(fxlms.ideal_compensator(Gu, Gd, F, T))
+    W = np.array(fxlms.ideal_compensator(Gu, Gd, F))
     n, start, mu = 3000, 600, 0.02
     d = fxlms.tone(F, T, n)
     v = fxlms.filtered_reference(GB, d)
@@ -161,7 +162,7 @@ def test_shared_signals_equal_explicit_copies(models, with_noise):
 
 def test_printed_sign_diverges_and_ours_converges(models):
     Gu, Gd, _, GB = models
-    W = np.array(fxlms.ideal_compensator(Gu, Gd, F, T))
+    W = np.array(fxlms.ideal_compensator(Gu, Gd, F))
     d = fxlms.tone(F, T, 2400)
     v = fxlms.filtered_reference(GB, d)
     ours = fxlms.simulate(Gu, Gd, d, v, 0.3, w_true=W, start=300, keep=False)
@@ -171,11 +172,11 @@ def test_printed_sign_diverges_and_ours_converges(models):
 
 def test_floquet_radius_separates_converging_and_diverging_runs(models):
     Gu, Gd, GA, _ = models
-    W = np.array(fxlms.ideal_compensator(Gu, Gd, F, T))
+    W = np.array(fxlms.ideal_compensator(Gu, Gd, F))
     d = fxlms.tone(F, T, 6000, phase=0.3)
     v = fxlms.filtered_reference(GA, d)
     for mu in (0.1, 0.4):
-        rho = fxlms.floquet_radius(Gu, GA, F, T, mu)
+        rho = fxlms.floquet_radius(Gu, GA, F, mu)
         final = fxlms.simulate(Gu, Gd, d, v, mu, w_true=W, start=600, keep=False).final_error
         assert (rho < 1) == (final < 1e-3)
 
@@ -195,11 +196,14 @@ def test_fits_recover_known_filters():
     (lambda m: fxlms.simulate(m[0], m[1], np.ones(10), np.ones(10), -0.1), "mu must be > 0"),
     (lambda m: fxlms.simulate(m[0], m[1], np.ones(10), np.ones(9), 0.1), "v must have the shape of d"),
     (lambda m: fxlms.simulate(m[0], m[1], np.ones(10), np.ones(10), 0.1, update_sign=2), "update_sign"),
-    (lambda m: fxlms.ideal_compensator(m[0], m[1], 300.0, T), "f_hz must lie in \\(0, 300\\)"),
+    (lambda m: fxlms.ideal_compensator(m[0], m[1], 300.0), "f_hz must lie in \\(0, 300\\)"),
     (lambda m: fxlms.two_tap(1.0, 400.0, T), "f_hz must lie in"),
     (lambda m: fxlms.mean_matrix(1.0, 48.0, T, 0.0, 1.0), "mu must be > 0"),
     (lambda m: fxlms.mu_max_mean(-1 + 1j, 1.0), "Re P must be > 0"),
-    (lambda m: fxlms.phase_ratio_deg(m[0], m[2], 48.0, 1e-3), "Gu must be sampled with Ts"),
+    (lambda m: fxlms.phase_ratio_deg(m[0], m[2], 48.0, 1e-3), "Ts must equal the systems' dt"),
+    (lambda m: fxlms.floquet_radius(m[0], control.ss([[0.5]], [[1.0]], [[1.0]], [[0.0]], dt=1e-3),
+                                    48.0, 0.1), "Gu_hat.dt must equal Gu.dt"),
+    (lambda m: fxlms.ideal_compensator(m[0], 1.0, 48.0), "Gd must be a discrete"),
     (lambda m: fxlms.second_order(0.0, 50.0), "zeta must be > 0"),
 ])
 def test_bad_input_raises(models, call, fragment):
@@ -225,10 +229,10 @@ def test_convergence_time_and_growth_steps():
 
 def test_exact_mu_limit_brackets_the_floquet_boundary(models):
     Gu, _, _, GB = models
-    mu_star = fxlms.exact_mu_limit(Gu, GB, F, T)
-    assert fxlms.floquet_radius(Gu, GB, F, T, 0.99 * mu_star) < 1 < fxlms.floquet_radius(Gu, GB, F, T, 1.01 * mu_star)
+    mu_star = fxlms.exact_mu_limit(Gu, GB, F)
+    assert fxlms.floquet_radius(Gu, GB, F, 0.99 * mu_star) < 1 < fxlms.floquet_radius(Gu, GB, F, 1.01 * mu_star)
     P = 2.0 * np.exp(0.3j)
-    G = fxlms.ratio_model(Gu, P, F, T)
+    G = fxlms.ratio_model(Gu, P, F)
     assert abs(fxlms.ratio(Gu, G, F) - P) < 1e-12
 
 
@@ -267,7 +271,7 @@ def transition_reference(Gu, d, v, mu, normalised=False, update_sign=-1):
 def test_compiled_transition_matrix_equals_plain_products(models, normalised, update_sign):
     rng = np.random.default_rng(11)
     # plants of 2, 1 and 3 states (Gd stands in for a third-order plant)
-    for Gu in (models[0], fxlms.ratio_model(models[0], 0.7 - 0.4j, F, T), models[1]):
+    for Gu in (models[0], fxlms.ratio_model(models[0], 0.7 - 0.4j, F), models[1]):
         d, v = rng.standard_normal(60), rng.standard_normal(60)
         got = fxlms.transition_matrix(Gu, d, v, 0.2, normalised=normalised, update_sign=update_sign)
         ref = transition_reference(Gu, d, v, 0.2, normalised, update_sign)
@@ -316,14 +320,14 @@ def _plant_state(Gu, d, w, k):
 def test_update_first_exact_limits_of_cases_a_and_b(models):
     """The timing moves the exact limits: A 0.240 -> 0.634, B 0.812 -> 0.642 (Floquet)."""
     Gu, _, GA, GB = models
-    limits = {(name, uf): fxlms.exact_mu_limit(Gu, G, F, T, update_first=uf)
+    limits = {(name, uf): fxlms.exact_mu_limit(Gu, G, F, update_first=uf)
               for name, G in (("A", GA), ("B", GB)) for uf in (False, True)}
     assert abs(limits["A", False] - 0.2396) < 5e-4 and abs(limits["B", False] - 0.8124) < 5e-4
     assert abs(limits["A", True] - 0.6340) < 5e-4 and abs(limits["B", True] - 0.6422) < 5e-4
     for name, G in (("A", GA), ("B", GB)):
         lim = limits[name, True]
-        assert fxlms.floquet_radius(Gu, G, F, T, 0.97 * lim, update_first=True) < 1
-        assert fxlms.floquet_radius(Gu, G, F, T, 1.03 * lim, update_first=True) > 1
+        assert fxlms.floquet_radius(Gu, G, F, 0.97 * lim, update_first=True) < 1
+        assert fxlms.floquet_radius(Gu, G, F, 1.03 * lim, update_first=True) > 1
 
 
 def test_update_first_needs_a_plant_without_direct_term(models):
@@ -402,20 +406,20 @@ def test_eq9_mu_limit_brackets_its_radius_and_exceeds_the_loop_for_p_equal_1(mod
     assert fxlms.eq9_floquet_radius(1.0, F, T, 0.999 * lim, V) < 1
     assert fxlms.eq9_floquet_radius(1.0, F, T, 1.001 * lim, V) > 1
     assert lim == pytest.approx(3.9604, abs=1e-3)          # independent audit a5
-    assert lim > 5 * fxlms.exact_mu_limit(Gu, Gu, F, T)
+    assert lim > 5 * fxlms.exact_mu_limit(Gu, Gu, F)
 
 
 def test_exact_mu_limit_finds_the_first_crossing_where_plain_bisection_does_not(models):
     Gu = models[0]
     GB = models[3]
     # case B: a single crossing, found to the bisection's precision
-    one = fxlms.exact_mu_limit(Gu, GB, F, T)
-    rho_B = lambda mu: fxlms.floquet_radius(Gu, GB, F, T, mu)
+    one = fxlms.exact_mu_limit(Gu, GB, F)
+    rho_B = lambda mu: fxlms.floquet_radius(Gu, GB, F, mu)
     assert rho_B(0.999999 * one) < 1 <= rho_B(1.000001 * one)
     # normalised, angle P = 45 deg: the stable set in mu is not an interval
-    G = fxlms.ratio_model(Gu, np.exp(1j * np.radians(45.0)), F, T)
-    first = fxlms.exact_mu_limit(Gu, G, F, T, normalised=True)
-    rho = lambda mu: fxlms.floquet_radius(Gu, G, F, T, mu, normalised=True)
+    G = fxlms.ratio_model(Gu, np.exp(1j * np.radians(45.0)), F)
+    first = fxlms.exact_mu_limit(Gu, G, F, normalised=True)
+    rho = lambda mu: fxlms.floquet_radius(Gu, G, F, mu, normalised=True)
     assert rho(0.999 * first) < 1 <= rho(1.001 * first)
     assert all(rho(m) < 1 for m in np.geomspace(1e-3, 0.99 * first, 60))
     # plain bisection between lo and hi lands on a later crossing
@@ -431,12 +435,12 @@ def test_floquet_radii_equal_floquet_radius_one_by_one(models):
     mus = np.array([0.05, 0.3, 0.9])
     for n in (False, True):
         for uf in (False, True):
-            got = fxlms.floquet_radii(Gu, GB, F, T, mus, normalised=n, update_first=uf)
-            want = [fxlms.floquet_radius(Gu, GB, F, T, m, normalised=n, update_first=uf)
+            got = fxlms.floquet_radii(Gu, GB, F, mus, normalised=n, update_first=uf)
+            want = [fxlms.floquet_radius(Gu, GB, F, m, normalised=n, update_first=uf)
                     for m in mus]
             assert got.shape == mus.shape and np.allclose(got, want, rtol=1e-13, atol=0)
-    assert fxlms.floquet_radii(Gu, GB, F, T, [0.9])[0] > 1 > fxlms.floquet_radii(
-        Gu, GB, F, T, [0.3])[0]             # case B's limit 0.8124 lies between
+    assert fxlms.floquet_radii(Gu, GB, F, [0.9])[0] > 1 > fxlms.floquet_radii(
+        Gu, GB, F, [0.3])[0]             # case B's limit 0.8124 lies between
 
 
 def test_fit_candidates_recover_a_known_iir_and_rank_orders():

@@ -15,6 +15,26 @@ def sampling_period(sys):
     return float(Ts)
 
 
+def shared_dt(**systems):
+    """The one sampling period of several discrete systems, read from their ``dt``;
+    ValueError naming the first system that is not discrete or runs at another rate."""
+    Ts = None
+    for name, sys in systems.items():
+        if not isinstance(sys, (control.StateSpace, control.TransferFunction)):
+            raise ValueError(f"{name} must be a discrete control.StateSpace or "
+                             f"TransferFunction, got {type(sys).__name__}")
+        try:
+            dt = sampling_period(sys)
+        except ValueError:
+            raise ValueError(f"{name} must be discrete with a numeric dt, got dt={sys.dt!r}") from None
+        if Ts is None:
+            Ts = dt
+        elif not np.isclose(dt, Ts, rtol=1e-9, atol=0.0):
+            first = next(iter(systems))
+            raise ValueError(f"{name}.dt must equal {first}.dt = {Ts!r}, got {dt!r}")
+    return Ts
+
+
 def response_hz(sys, f_hz):
     """Complex response of a discrete SISO system at f_hz: C (zI - A)^-1 B + D, z = e^{j w Ts}.
 

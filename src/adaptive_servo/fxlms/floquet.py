@@ -7,7 +7,7 @@ import numpy as np
 from numba import njit
 
 from .._checks import finite_array, positive, positive_array
-from ..lti import response_hz, ss_arrays
+from ..lti import response_hz, shared_dt, ss_arrays
 from .models import _omega_T, two_tap
 from .simulation import _check_timing
 
@@ -79,9 +79,10 @@ _FLOQUET_PHASE = 0.3
 :func:`floquet_radius`, :func:`exact_mu_limit` and :func:`convergence_map`."""
 
 
-def _floquet_tone(Gu, Gu_hat, f_hz, Ts, phase=_FLOQUET_PHASE):
+def _floquet_tone(Gu, Gu_hat, f_hz, phase=_FLOQUET_PHASE):
     """What the Floquet radius of a tone needs and does not depend on mu: the plant
     arrays, one period of d and v (with one sample before it), and the period."""
+    Ts = shared_dt(Gu=Gu, Gu_hat=Gu_hat)
     period = _tone_period(f_hz, Ts)
     k = np.arange(-1, period)
     d = np.cos(2 * np.pi * f_hz * Ts * k + phase)
@@ -97,28 +98,29 @@ def _floquet_rho(tone_setup, mu, normalised, update_sign, update_first=False):
     return float(np.max(np.abs(np.linalg.eigvals(Phi))) ** (1.0 / period))
 
 
-def floquet_radius(Gu, Gu_hat, f_hz, Ts, mu, *, normalised=False, update_sign=-1,
+def floquet_radius(Gu, Gu_hat, f_hz, mu, *, normalised=False, update_sign=-1,
                    update_first=False, phase=_FLOQUET_PHASE):
     """Per-sample spectral radius of the exact FXLMS loop for a tone at f_hz.
 
     Requires f_hz Ts rational with a period of at most 600 samples; the reference and
-    its filtered version are taken in steady state.  < 1 means the adaptation
+    its filtered version are taken in steady state; Ts is the systems' common dt.
+    < 1 means the adaptation
     converges (exactly, for the noise-free tone), > 1 that it diverges.
     """
     mu = positive("mu", mu)
     _check_timing(Gu, update_first)
-    return _floquet_rho(_floquet_tone(Gu, Gu_hat, f_hz, Ts, phase), mu, normalised, update_sign,
+    return _floquet_rho(_floquet_tone(Gu, Gu_hat, f_hz, phase), mu, normalised, update_sign,
                         update_first)
 
 
-def floquet_radii(Gu, Gu_hat, f_hz, Ts, mus, *, normalised=False, update_first=False):
+def floquet_radii(Gu, Gu_hat, f_hz, mus, *, normalised=False, update_first=False):
     """:func:`floquet_radius` for many step sizes at once (the tone set up once).
 
     Returns an array of per-sample radii of the exact loop, one per entry of ``mus``.
     """
     mus = positive_array("mus", mus)
     _check_timing(Gu, update_first)
-    setup = _floquet_tone(Gu, Gu_hat, f_hz, Ts)
+    setup = _floquet_tone(Gu, Gu_hat, f_hz)
     return np.array([_floquet_rho(setup, float(m), normalised, -1, update_first)
                      for m in np.ravel(mus)]).reshape(np.shape(mus))
 
@@ -156,7 +158,7 @@ def _first_unstable(unstable, lo, hi, points_per_decade, iterations):
     return float(a)
 
 
-def exact_mu_limit(Gu, Gu_hat, f_hz, Ts, *, normalised=False, update_first=False, lo=1e-5,
+def exact_mu_limit(Gu, Gu_hat, f_hz, *, normalised=False, update_first=False, lo=1e-5,
                    hi=1e3, points_per_decade=50, iterations=50):
     """The first step size at which the exact (Floquet) radius at f_hz reaches 1.
 
@@ -166,7 +168,7 @@ def exact_mu_limit(Gu, Gu_hat, f_hz, Ts, *, normalised=False, update_first=False
     those of :func:`~adaptive_servo.fxlms.simulation.simulate` (normalised or not).
     """
     _check_timing(Gu, update_first)
-    setup = _floquet_tone(Gu, Gu_hat, f_hz, Ts)
+    setup = _floquet_tone(Gu, Gu_hat, f_hz)
     return _first_unstable(lambda mu: _floquet_rho(setup, mu, normalised, -1, update_first) >= 1.0,
                            lo, hi, points_per_decade, iterations)
 

@@ -8,7 +8,7 @@ import numpy as np
 from scipy import signal
 
 from .._checks import StepSizeWarning, finite_array
-from ..lti import response_hz
+from ..lti import response_hz, shared_dt
 from .floquet import _floquet_rho, _floquet_tone
 from .models import ideal_compensator, model_for_ratio, ratio_model
 from .signals import tone
@@ -38,7 +38,7 @@ class ConvergenceMap:
     W: np.ndarray
 
 
-def convergence_map(Gu, Gd, f_hz, Ts, phases_deg, mu_v2, *, magnitude=1.0, seeds=8,
+def convergence_map(Gu, Gd, f_hz, phases_deg, mu_v2, *, magnitude=1.0, seeds=8,
                     n=2000, start=200, normalised=False, update_first=False):
     """Simulate FXLMS over a grid of angle P (deg) and mu V^2, several seeds each.
 
@@ -53,16 +53,17 @@ def convergence_map(Gu, Gd, f_hz, Ts, phases_deg, mu_v2, *, magnitude=1.0, seeds
         raise ValueError("mu_v2 must contain only step sizes > 0")
     if int(seeds) < 1:
         raise ValueError(f"seeds must be an integer >= 1, got {seeds!r}")
+    Ts = shared_dt(Gu=Gu, Gd=Gd)
     rng = np.random.default_rng(0)
-    W = np.array(ideal_compensator(Gu, Gd, f_hz, Ts))
+    W = np.array(ideal_compensator(Gu, Gd, f_hz))
     V = float(magnitude and abs(response_hz(Gu, f_hz)) / magnitude)
     mu_sim = mus if normalised else mus / V**2        # the step sizes simulate() takes
     rows_d, rows_v, rows_w0 = [], [], []             # one signal per (angle, seed)
     rho = np.empty((phases.size, mus.size))
     for i, ang in enumerate(phases):
         P = magnitude * np.exp(1j * np.radians(ang))
-        g = model_for_ratio(Gu, P, f_hz, Ts)
-        setup = _floquet_tone(Gu, ratio_model(Gu, P, f_hz, Ts), f_hz, Ts)
+        g = model_for_ratio(Gu, P, f_hz)
+        setup = _floquet_tone(Gu, ratio_model(Gu, P, f_hz), f_hz)
         rho[i] = [_floquet_rho(setup, mu, normalised, -1, update_first) for mu in mu_sim]
         for _ in range(seeds):
             d = tone(f_hz, Ts, n, phase=rng.uniform(0, 2 * np.pi))

@@ -10,7 +10,7 @@ from scipy import signal
 
 from .. import paper
 from .._checks import below_nyquist, finite, finite_array, positive
-from ..lti import response_hz, zoh
+from ..lti import response_hz, shared_dt, zoh
 
 
 def second_order(zeta, fn_hz):
@@ -57,8 +57,10 @@ def two_tap(H, f_hz, Ts):
     return H.real + H.imag / np.tan(wT), -H.imag / np.sin(wT)
 
 
-def ideal_compensator(Gu, Gd, f_hz, Ts):
-    """(d0, d1) of the 2-tap compensator (4) equal to -Gd/Gu at f_hz."""
+def ideal_compensator(Gu, Gd, f_hz):
+    """(d0, d1) of the 2-tap compensator (4) equal to -Gd/Gu at f_hz (Ts from the
+    systems' common dt)."""
+    Ts = shared_dt(Gu=Gu, Gd=Gd)
     H = -response_hz(Gd, f_hz) / response_hz(Gu, f_hz)
     return two_tap(H, f_hz, Ts)
 
@@ -68,20 +70,21 @@ def ratio(Gu, Gu_hat, f_hz):
     return response_hz(Gu, f_hz) / response_hz(Gu_hat, f_hz)
 
 
-def phase_ratio_deg(Gu, Gu_hat, f_hz, Ts):
+def phase_ratio_deg(Gu, Gu_hat, f_hz, Ts=None):
     """Angle of P = Gu/G^u [deg] at f_hz of the sampled (ZOH) models.
 
     This is the angle the paper prints for cases A and B (-79.5 deg, 23.5 deg), which
-    its text calls the phase of G^u/Gu: the printed values belong to Gu/G^u.
+    its text calls the phase of G^u/Gu: the printed values belong to Gu/G^u.  The
+    sampling period is the systems' common dt; ``Ts``, if given, must equal it.
     """
-    _omega_T(f_hz, Ts)
-    for name, sys in (("Gu", Gu), ("Gu_hat", Gu_hat)):
-        if not np.isclose(float(sys.dt), Ts):
-            raise ValueError(f"{name} must be sampled with Ts={Ts:g}, got dt={sys.dt!r}")
+    dt = shared_dt(Gu=Gu, Gu_hat=Gu_hat)
+    if Ts is not None and not np.isclose(positive("Ts", Ts), dt, rtol=1e-9, atol=0.0):
+        raise ValueError(f"Ts must equal the systems' dt = {dt!r}, got {Ts!r}")
+    _omega_T(f_hz, dt)
     return np.degrees(np.angle(ratio(Gu, Gu_hat, f_hz)))
 
 
-def model_for_ratio(Gu, P, f_hz, Ts):
+def model_for_ratio(Gu, P, f_hz):
     """A 2-tap FIR model G^u = g0 + g1 q^-1 with Gu/G^u = P exactly at f_hz.
 
     Lets a study place P anywhere in the complex plane without designing a plant model;
@@ -90,13 +93,13 @@ def model_for_ratio(Gu, P, f_hz, Ts):
     P = complex(P)
     if not np.isfinite(P) or P == 0:
         raise ValueError(f"P must be a finite nonzero complex number, got {P!r}")
-    return two_tap(response_hz(Gu, f_hz) / P, f_hz, Ts)
+    return two_tap(response_hz(Gu, f_hz) / P, f_hz, shared_dt(Gu=Gu))
 
 
-def ratio_model(Gu, P, f_hz, Ts):
-    """:func:`model_for_ratio` as a ``control.StateSpace`` (dt=Ts), ready for simulation."""
-    g = model_for_ratio(Gu, P, f_hz, Ts)
-    return control.ss(control.tf(list(g), [1.0, 0.0], Ts))
+def ratio_model(Gu, P, f_hz):
+    """:func:`model_for_ratio` as a ``control.StateSpace`` at Gu's dt, ready for simulation."""
+    g = model_for_ratio(Gu, P, f_hz)
+    return control.ss(control.tf(list(g), [1.0, 0.0], Gu.dt))
 
 
 def tf_coefficients(sys):
