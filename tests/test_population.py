@@ -70,3 +70,22 @@ def test_bad_input():
     with pytest.raises(ValueError, match="controller must be a SISO control system or batched"):
         population.closed_loop_radius(
             population.from_product([[7000.0]], [[0.03]], 1.0, 1e-4), (np.eye(2),) * 4)
+
+
+def test_fleet_evaluate_runs_the_ieej_drive_as_a_population():
+    """The generic fleet engine on a drive it was not written for: the IEEJ VCM in its
+    three temperature cases, one population row each, against Loop.margins per case."""
+    rows = [ieej.modes(case) for case in ieej.CASES]
+    f = np.array([[m[0] for m in r] for r in rows])
+    z = np.array([[m[1] for m in r] for r in rows])
+    k = ieej.KP * np.array([[m[2] for m in r] for r in rows])
+    plants = population.from_modal_sum(f, z, k, ieej.KP * ieej.MODE_GAIN[0], ieej.TS)
+    ctrl = ieej.vcm_controller()
+    grid = np.concatenate([np.geomspace(50.0, 3000.0, 3000), np.linspace(3000.0, 0.499 / ieej.TS, 6000)])
+    out = fleet.evaluate(plants, ctrl, {"none": []}, grid)["none"]
+    for i, case in enumerate(ieej.CASES):
+        ref = Loop(ieej.vcm_plant(case), ctrl).margins()
+        assert out.stable[i] == ref.stable
+        assert out.fc_hz[i] == pytest.approx(ref.crossover_hz, rel=1e-3)
+        assert out.pm_deg[i] == pytest.approx(ref.phase_margin_deg, abs=0.05)
+        assert out.gm_db[i] == pytest.approx(ref.gain_margin_db, abs=0.05)
