@@ -22,8 +22,13 @@ book: $(STAMP)
 	$(BIN)/jupyter-book build . -W -n --keep-going
 	@echo "book: $(CURDIR)/_build/html/index.html"
 
-# Unit tests, then every chapter executed by nbval (asserts inside the cells are the checks).
-test: unit nbval
+# Unit tests and every chapter executed by nbval (asserts inside the cells are the
+# checks), in one session on two workers: --dist loadscope keeps each notebook's cells,
+# and each test module, on one worker in order (nbval's advice for xdist).
+WORKERS ?= 2
+test: $(STAMP)
+	$(BIN)/python -m pytest -n $(WORKERS) --dist loadscope --nbval-lax --nbval-current-env \
+	  tests/ $(NOTEBOOKS)
 
 unit: $(STAMP)
 	$(BIN)/python -m pytest tests/
