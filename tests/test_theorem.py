@@ -1,5 +1,7 @@
 """Theorem 1 of Kang & Kim, eqs. (32)-(46)."""
 
+import decimal
+
 import numpy as np
 import pytest
 
@@ -37,7 +39,7 @@ def test_bound_is_increasing_and_has_the_stated_limit(x):
     mus = np.geomspace(1e-8, 1 / a.gamma, 50)
     N = theorem.bound(mus, a.M, a.delta, a.h)
     assert np.all(np.diff(N) > 0)                                          # (40)
-    mus = np.geomspace(1e-3 / a.gamma, 1 / a.gamma, 30)  # (40) loses digits to cancellation below
+    mus = np.geomspace(1e-8 / a.gamma, 1 / a.gamma, 30)
     dN = theorem.bound_derivative(mus, a.M, a.delta, a.h)
     eps = 1e-6
     num = (theorem.bound(mus * (1 + eps), a.M, a.delta, a.h)
@@ -45,6 +47,30 @@ def test_bound_is_increasing_and_has_the_stated_limit(x):
     assert np.allclose(dN, num, rtol=1e-4)
     assert theorem.bound(1e-12, a.M, a.delta, a.h) == pytest.approx(
         theorem.bound_limit(a.M, a.delta, a.h), rel=1e-6)
+
+
+def _printed_derivative_decimal(mu, M, delta, h, digits=700):
+    """Eq. (40) exactly as printed, in 700-digit decimal arithmetic: the cancellation
+    in its braces is O(u^2) with u = delta mu / h, so 700 digits cover mu = 1e-300."""
+    with decimal.localcontext() as ctx:
+        ctx.prec = digits
+        mu, M, delta, h = (decimal.Decimal(v) for v in (mu, M, delta, h))
+        E = (-delta * mu / h).exp()
+        braces = (delta * mu + 1) * (1 - E) - (delta * mu / h) * E
+        return float(M * (delta * mu).exp() * braces / (1 - E) ** 2)
+
+
+@pytest.mark.parametrize("mu", [1e-300, 1e-12, 1e-9, 1e-6, 1e-3, 0.5, 0.99, 1.0, 3.0])
+@pytest.mark.parametrize("M, delta, h", [(1.0, 1.0, 10), (0.3, 2.5, 1), (2.0, 0.01, 400)])
+def test_bound_derivative_matches_a_high_precision_evaluation_of_40(mu, M, delta, h):
+    # rounding of the float formula's exponentials: a few ulps
+    assert theorem.bound_derivative(mu, M, delta, h) == pytest.approx(
+        _printed_derivative_decimal(mu, M, delta, h), rel=1e-13)
+
+
+def test_bound_derivative_small_step_limit():
+    # mu -> 0: dN/dmu -> M (h + 1/2) (series of (39): N = M h/delta + M (h + 1/2) mu + ...)
+    assert theorem.bound_derivative(1e-9, 1.0, 1.0, 10) == pytest.approx(10.5, rel=1e-8)
 
 
 def test_observed_error_stays_below_bound(x):

@@ -7,6 +7,7 @@ gamma = max x_k^2 (35), sum_{i=k+1}^{k+h} x_i^2 >= delta for all k (36) and abs(
 (1 - e^{-delta mu / h}) (39).
 """
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -68,10 +69,29 @@ def bound(mu, M, delta, h):
 
 
 def bound_derivative(mu, M, delta, h):
-    """dN/dmu of eq. (40): M (1 - e^{-d mu/h})^-2 e^{d mu} {(d mu + 1)(1 - e^{-d mu/h}) - (d mu/h) e^{-d mu/h}}."""
+    """dN/dmu of eq. (40): M (1 - e^{-d mu/h})^-2 e^{d mu} {(d mu + 1)(1 - e^{-d mu/h}) - (d mu/h) e^{-d mu/h}}.
+
+    Evaluated as M e^{d mu} (h r + s) / r^2 with u = d mu / h, r = (1 - e^{-u})/u and
+    s = (1 - (1 + u) e^{-u})/u^2: the printed braces cancel to O(u^2), so at small
+    step sizes they lost every digit (838 instead of 10.5 at mu = 1e-9) and (1 - e^{-u})^2
+    underflowed; s comes from its Taylor series while u < 1.
+    """
     mu, M, delta, h = _bound_arguments(mu, M, delta, h)
-    E = np.exp(-delta * mu / h)
-    return M * (1 - E) ** -2 * np.exp(delta * mu) * ((delta * mu + 1) * (1 - E) - (delta * mu / h) * E)
+    u = delta * mu / h
+    r = -np.expm1(-u) / u
+    return M * np.exp(delta * mu) * (h * r + _tail_over_u2(u)) / r**2
+
+
+def _tail_over_u2(u):
+    """(1 - (1 + u) e^{-u}) / u^2 = e^{-u} sum_k u^k / (k + 2)!, without cancellation."""
+    u = np.asarray(u, float)
+    series = np.zeros_like(u)
+    for k in range(24, -1, -1):             # Horner; u < 1 keeps the omitted terms < 1e-27
+        series = series * u + 1.0 / math.factorial(k + 2)
+    small = u < 1.0
+    safe = np.where(small, 1.0, u)
+    direct = (-np.expm1(-safe) - safe * np.exp(-safe)) / safe**2
+    return np.where(small, np.exp(-u) * series, direct)
 
 
 def bound_limit(M, delta, h):
