@@ -39,7 +39,9 @@ def test_bound_is_increasing_and_has_the_stated_limit(x):
     mus = np.geomspace(1e-8, 1 / a.gamma, 50)
     N = theorem.bound(mus, a.M, a.delta, a.h)
     assert np.all(np.diff(N) > 0)                                          # (40)
-    mus = np.geomspace(1e-8 / a.gamma, 1 / a.gamma, 30)
+    # the central difference itself cancels below (N is nearly constant there); small
+    # step sizes are checked against a high-precision (40) below
+    mus = np.geomspace(1e-3 / a.gamma, 1 / a.gamma, 30)
     dN = theorem.bound_derivative(mus, a.M, a.delta, a.h)
     eps = 1e-6
     num = (theorem.bound(mus * (1 + eps), a.M, a.delta, a.h)
