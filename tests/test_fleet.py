@@ -130,3 +130,15 @@ def test_plant_response_handles_equal_close_and_overdamped_modes():
         assert np.max(np.abs(got / ref - 1)) < 1e-12
 
 
+
+
+@pytest.mark.parametrize("kwargs, exc, fragment", [
+    ({"Td": float("nan")}, ValueError, "Td must be finite"),
+    ({"Td": paper.TS}, ValueError, r"Td must lie in \[0, 4.41e-05\)"),
+    ({"Ts": 0.0}, ValueError, "Ts must be > 0"),
+    ({"Ka": -1.0}, ValueError, "Ka must be > 0"),
+    ({"Ka": "19008"}, TypeError, "Ka must be a real number, got the string"),
+])
+def test_plant_response_checks_its_sampling_arguments(kwargs, exc, fragment):
+    with pytest.raises(exc, match=fragment):
+        fleet.plant_response([7400.0], [10050.0], 0.03, 0.03, [100.0], **kwargs)

@@ -89,3 +89,22 @@ def test_fleet_evaluate_runs_the_ieej_drive_as_a_population():
         assert out.fc_hz[i] == pytest.approx(ref.crossover_hz, rel=1e-3)
         assert out.pm_deg[i] == pytest.approx(ref.phase_margin_deg, abs=0.05)
         assert out.gm_db[i] == pytest.approx(ref.gain_margin_db, abs=0.05)
+
+
+@pytest.mark.parametrize("f2_hz, xi2", [(7400.0 * 1.002, 0.03), (7400.0, 0.03 * 1.05)])
+def test_product_form_near_its_separation_limit_equals_physical_state_space(f2_hz, xi2):
+    # the closest modes it accepts (relative pole separation 2e-3 and 1.5e-3): partial
+    # fractions' rounding error ~1e-16/separation^2, so 1e-9 is ample and still tight
+    f = np.linspace(50.0, 11000.0, 300)
+    plants = population.from_product([[7400.0, f2_hz]], [[0.03, xi2]], paper.KA, TS, TD)
+    ref = fleet.plant_response([7400.0], [f2_hz], 0.03, xi2, f)
+    assert np.max(np.abs(population.response(plants, f) / ref - 1)) < 1e-9
+
+
+@pytest.mark.parametrize("f_hz, damping", [([[7400.0, 7400.0]], [[0.03, 0.03]]),
+                                           ([[7400.0, 7400.0 * (1 + 1e-6)]], [[0.03, 0.03]]),
+                                           ([[7400.0]], [[0.9999999]])])
+def test_product_form_rejects_modes_it_cannot_separate(f_hz, damping):
+    # equal modes gave a factor 1.6e12 of error, 1e-6 apart a relative error of 0.3
+    with pytest.raises(ValueError, match="f_hz and damping give poles closer than"):
+        population.from_product(f_hz, damping, paper.KA, TS, TD)

@@ -16,6 +16,9 @@ class StepSizeWarning(UserWarning):
 
 def finite(name, value):
     """Return ``value`` as float, or raise if it is not a finite real number."""
+    if isinstance(value, (str, bytes)):
+        # float("19008") would succeed: a number typed as text is a mistake upstream
+        raise TypeError(f"{name} must be a real number, got the string {value!r}")
     try:
         x = float(value)
     except (TypeError, ValueError):
@@ -35,7 +38,7 @@ def positive(name, value):
 
 def positive_array(name, values):
     """Float array whose every entry is finite and > 0 (a scalar or a batch of step sizes)."""
-    arr = np.asarray(values, float)
+    arr = finite_array(name, values, check_finite=False)
     if np.any(~np.isfinite(arr)) or np.any(arr <= 0):
         raise ValueError(f"{name} must be > 0, got {values!r}")
     return arr
@@ -76,3 +79,64 @@ def finite_array(name, values, *, ndim=None, check_finite=True):
     if check_finite and not np.isfinite(arr).all():
         raise ValueError(f"{name} must contain only finite values (no NaN or inf)")
     return arr
+
+
+def count(name, value, low=0, high=None):
+    """An integer in [low, high] (high None: no upper end); 2.5, inf or "3" are errors,
+    not silently truncated."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer, float,
+                                                                      np.floating)):
+        raise TypeError(f"{name} must be an integer, got {value!r}")
+    span = f">= {low}" if high is None else f"in [{low}, {high}]"
+    if not (math.isfinite(value) and float(value).is_integer()):
+        raise ValueError(f"{name} must be an integer {span}, got {value!r}")
+    n = int(value)
+    if n < low or (high is not None and n > high):
+        raise ValueError(f"{name} must be an integer {span}, got {value!r}")
+    return n
+
+
+def finite_complex(name, value, *, nonzero=False):
+    """A finite complex number (a real one is accepted); nonzero on request."""
+    if isinstance(value, (str, bytes)) or not np.isscalar(value) and np.ndim(value) != 0:
+        raise TypeError(f"{name} must be a complex number, got {value!r}")
+    try:
+        z = complex(value)
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be a complex number, got {value!r}") from None
+    if not (math.isfinite(z.real) and math.isfinite(z.imag)) or (nonzero and z == 0):
+        what = "a finite nonzero" if nonzero else "a finite"
+        raise ValueError(f"{name} must be {what} complex number, got {value!r}")
+    return z
+
+
+def complex_array(name, values, *, ndim=None):
+    """Complex array with no NaN/inf (real input accepted)."""
+    arr = np.asarray(values)
+    if arr.dtype.kind not in "biufc":
+        raise TypeError(f"{name} must be a numeric array, got dtype {arr.dtype}")
+    arr = arr.astype(complex, copy=False)
+    if ndim is not None and arr.ndim not in np.atleast_1d(ndim):
+        raise ValueError(f"{name} must have ndim in {tuple(np.atleast_1d(ndim))}, "
+                         f"got shape {arr.shape}")
+    if not np.isfinite(arr).all():
+        raise ValueError(f"{name} must contain only finite values (no NaN or inf)")
+    return arr
+
+
+def system(name, sys, Ts=None, *, siso=True):
+    """A discrete control.StateSpace or TransferFunction (SISO unless told), at Ts when
+    Ts is given; returns its sampling period."""
+    import control                                  # the checks stay importable alone
+    if not isinstance(sys, (control.StateSpace, control.TransferFunction)):
+        raise TypeError(f"{name} must be a discrete control.StateSpace or TransferFunction, "
+                        f"got {type(sys).__name__}")
+    dt = sys.dt
+    if not dt or dt is True:
+        raise ValueError(f"{name} must be discrete with a numeric dt, got dt={dt!r}")
+    if siso and (sys.ninputs != 1 or sys.noutputs != 1):
+        raise ValueError(f"{name} must be SISO, got {sys.ninputs} inputs and "
+                         f"{sys.noutputs} outputs")
+    if Ts is not None and not np.isclose(float(dt), Ts, rtol=1e-9, atol=0.0):
+        raise ValueError(f"{name}.dt must equal Ts = {Ts!r}, got {dt!r}")
+    return float(dt)

@@ -108,6 +108,7 @@ def from_product(f_hz, damping, Ka, Ts, Td=0.0):
     Ka = positive("Ka", Ka)
     w = 2 * np.pi * f
     p = np.hstack([_mode_poles(f, z), np.conj(_mode_poles(f, z))])
+    _require_separated(p)
     wall = np.hstack([w, w])
     zall = np.hstack([z, z])
     gain = Ka * np.prod(w**2, axis=1)
@@ -124,6 +125,23 @@ def from_product(f_hz, damping, Ka, Ts, Td=0.0):
     # 1/s term: d/ds [s^2 P(s)] at 0 = -Ka sum_i 2 zeta_i / w_i
     integrator = -Ka * np.sum(2 * zall[:, : w.shape[1]] / wall[:, : w.shape[1]], axis=1)
     return ModalPlants(np.full(f.shape[0], Ka), integrator, p, res, Ts, Td)
+
+
+def _require_separated(p, min_separation=1e-3):
+    """Partial fractions divide by the poles' separations: their rounding error grows
+    like 1e-16 / separation^2 (measured against the physical state space of
+    ``fleet.plant_response``: 4e-11 at a relative separation of 1e-3, 0.3 at 1e-6, and
+    a division by zero for equal modes).  Reject below 1e-3 rather than return that."""
+    d = np.abs(p[:, :, None] - p[:, None, :])
+    scale = np.maximum(np.abs(p[:, :, None]), np.abs(p[:, None, :]))
+    off = ~np.eye(p.shape[1], dtype=bool)
+    rel = np.where(off, d / scale, np.inf)
+    if np.any(rel < min_separation):
+        drive = int(np.argmin(rel.min(axis=(1, 2))))
+        raise ValueError(
+            f"f_hz and damping give poles closer than {min_separation:g} (relative) in drive "
+            f"{drive} (equal or nearly equal modes, or damping near 1), where partial fractions "
+            "lose their accuracy: use fleet.plant_response (physical state space)")
 
 
 def _hold_terms(plants):
