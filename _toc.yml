@@ -5,6 +5,7 @@ parts:
   - caption: "Using this book"
     chapters:
       - file: book/how_it_works
+      - file: book/explorers
   - caption: "Part I: the adaptive notch (Kang & Kim)"
     chapters:
       - file: book/servo_loop

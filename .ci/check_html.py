@@ -5,8 +5,9 @@ left unrendered by MathJax (or rendered as an error), an output shows raw Markdo
 text (``| a | b |``) or a stray repr (``True``, ``None``, ``<Figure ...>``), an output area
 is empty, an output image has no numbered caption, a solution shows no executed output,
 an output image has fewer than 1.8 pixels per displayed pixel (figures are sent at
-twice their displayed size for projectors; SVG passes), or a code block, output, table
-or equation is wider than its column.  A full-page
+twice their displayed size for projectors; SVG passes), an interactive figure whose
+sliders do not change its curves and read-out, or a code block, output, table or
+equation is wider than its column.  A full-page
 screenshot of every page is written to _build/screenshots/.  Run by `make check-html`
 after `make book`.
 """
@@ -59,6 +60,33 @@ return {images: imgs.length, bad_imgs: bad_imgs, maths: maths.length, unrendered
         lowres: lowres,
         solutions: solutions.length, empty_solutions: empty_solutions, wide: wide,
         height: document.documentElement.scrollHeight};
+"""
+
+
+EXPLORERS = """
+// every interactive figure (adaptive_servo.explorer): each slider, moved to another grid
+// point, must change the drawn curves and the read-out, and moving it back restores them
+const snap = r => ({paths: Array.from(r.querySelectorAll('path[data-curve]'))
+                              .map(p => p.getAttribute('d') || '').join('|'),
+                   text: ((r.querySelector('output') || {}).textContent || '').trim()});
+const move = (s, v) => { s.value = v; s.dispatchEvent(new Event('input', {bubbles: true})); };
+return Array.from(document.querySelectorAll('.as-explorer')).map(r => {
+  const sliders = Array.from(r.querySelectorAll('input[type=range]'));
+  const problems = [];
+  if (!sliders.length) problems.push('no slider');
+  if (!r.querySelector('path[data-curve]')) problems.push('no curve that moves');
+  sliders.forEach((s, k) => {
+    const before = snap(r), v0 = s.value;
+    move(s, Number(s.value) === Number(s.max) ? s.min : s.max);
+    const after = snap(r);
+    if (after.paths === before.paths) problems.push(`slider ${k}: curves unchanged`);
+    if (after.paths.split('|').some(d => !d)) problems.push(`slider ${k}: an empty curve`);
+    if (after.text === before.text) problems.push(`slider ${k}: read-out unchanged`);
+    move(s, v0);
+    if (snap(r).paths !== before.paths) problems.push(`slider ${k}: not restored`);
+  });
+  return {id: r.id, sliders: sliders.length, problems: problems};
+});
 """
 
 
@@ -116,13 +144,15 @@ def main():
     SHOTS.mkdir(parents=True, exist_ok=True)
     drv = driver()
     failures = []
-    totals = {k: 0 for k in ("figures", "uncaptioned", "solutions", "empty_solutions", "raw_tables", "stray")}
+    totals = {k: 0 for k in ("figures", "uncaptioned", "solutions", "empty_solutions", "raw_tables", "stray",
+                             "explorers", "sliders moved")}
     try:
         for page in pages:
             drv.get(base + page)
             WebDriverWait(drv, 60).until(lambda d: d.execute_script("return document.readyState") == "complete")
             WebDriverWait(drv, 60).until(mathjax_done)
             state = drv.execute_script(PAGE_STATE)
+            explorers = drv.execute_script(EXPLORERS)
             # the browser's own request for /favicon.ico is not part of the book
             js_errors = [e["message"] for e in drv.get_log("browser")
                          if e["level"] == "SEVERE" and "favicon.ico" not in e["message"]]
@@ -143,12 +173,17 @@ def main():
             if state["lowres"]:
                 problems.append(f"{len(state['lowres'])} output images below 1.8 pixels per displayed "
                                 f"pixel (not retina), e.g. {state['lowres'][:3]}")
+            for ex in explorers:
+                if ex["problems"]:
+                    problems.append(f"explorer {ex['id']}: {'; '.join(ex['problems'])}")
             if state["wide"]:
                 problems.append(f"{len(state['wide'])} elements wider than their column, e.g. {state['wide'][:3]}")
-            for key in totals:
+            for key in totals.keys() & state.keys():
                 totals[key] += state[key]
+            totals["explorers"] += len(explorers)
+            totals["sliders moved"] += sum(ex["sliders"] for ex in explorers)
             print(f"{'FAIL' if problems else 'ok  '} {page}: {state['figures']} figures, {state['solutions']} solutions, "
-                  f"{state['maths']} math elements")
+                  f"{state['maths']} math elements, {len(explorers)} explorers")
             for p in problems:
                 print(f"     {p}")
             if problems:
