@@ -25,15 +25,24 @@ execute:
 bibtex_bibfiles:
   - book/references.bib
 
+# No repository, issue, edit or launch buttons: the book has no public repository to
+# point to, and no live-code service runs its notebooks.  The empty repository URL keeps
+# Jupyter Book from filling in its own as a default.  A reader runs a chapter from the
+# page's download button (the "how it works" page says what to install).
 repository:
-  url: https://github.com/adaptive-servo-book/adaptive-servo-book
-  path_to_book: .
-  branch: main
+  url: ""
 
 html:
-  use_repository_button: true
-  use_issues_button: true
+  use_repository_button: false
+  use_issues_button: false
   use_edit_page_button: false
+
+launch_buttons:
+  binderhub_url: ""
+  jupyterhub_url: ""
+  colab_url: ""
+  deepnote_url: ""
+  thebe: false
 
 parse:
   myst_enable_extensions:
@@ -52,6 +61,28 @@ sphinx:
     theme_fixes: book/_ext
     status_table: book/_ext
   config:
+    # The extensions in full, to leave out sphinx_thebe, which Jupyter Book always
+    # loads: it writes a live-code (Binder) configuration into every page pointing at
+    # an example repository, and a CDN address for thebe.  Jupyter Book's own list
+    # minus sphinx_thebe, then the extra and local extensions above: add a new
+    # extension here as well as there.
+    extensions:
+      - sphinx_togglebutton
+      - sphinx_copybutton
+      - myst_nb
+      - jupyter_book
+      - sphinx_comments
+      - sphinx_external_toc
+      - sphinx.ext.intersphinx
+      - sphinx_design
+      - sphinx_book_theme
+      - sphinx_exercise
+      - sphinx.ext.autodoc
+      - sphinx.ext.napoleon
+      - sphinx-mathjax-offline
+      - theme_fixes
+      - status_table
+      - sphinxcontrib.bibtex
     autodoc_member_order: bysource
     autodoc_typehints: none
     napoleon_numpy_docstring: true
