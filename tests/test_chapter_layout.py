@@ -4,6 +4,23 @@ Every table comes from ``report.table``/``report.comparison_table`` (no pipe str
 assembled in code); every figure is captioned and named; every glued name used in the
 prose is glued in the chapter; solutions are executed cells, not code in Markdown;
 code fits its box.
+
+Teaching conventions (issue 15), enforced for every chapter not in PENDING_TEACHING:
+
+* Check blocks: a code cell outside the exercise solutions that asserts (``assert``) or
+  calls ``report.assert_all`` / ``report.comparison_table`` is collapsed: tag
+  ``hide-cell`` and cell metadata
+  ``"mystnb": {"code_prompt_show": "Check: <what is checked>",
+  "code_prompt_hide": "Hide check"}``.  myst-nb 1.4.0 (the pinned version) reads both
+  prompts per cell from the ``mystnb`` key (its cell-level configuration); the tag only
+  changes the rendering, so the cell still executes in the book build and under nbval.
+* Graded exercises: at least three ``{exercise}`` blocks; each title starts with its
+  difficulty, ``★`` (warm-up), ``★★`` (standard) or ``★★★`` (challenging), and at
+  least one title carries ``(derivation)`` and one ``(modelling)``.
+* Front matter (FRONT_MATTER: the how-it-works and explorers pages) has no exercises;
+  its check blocks follow the rule above.
+
+A chapter leaves PENDING_TEACHING when it is converted; the set only shrinks.
 """
 
 import json
@@ -17,6 +34,18 @@ CHAPTERS = sorted(BOOK.glob("*.ipynb"))
 STUDIES = [p for p in CHAPTERS if p.stem.startswith("study_")]
 MAX_LINE = 80          # characters of a code line that fit the code box of the theme
 MAX_CELL_LINES = 15    # lines of a code cell in a reading chapter
+
+PENDING_TEACHING = {
+    "adaptive_notch", "beyond_summary", "estimation_filter", "fxlms_chirp",
+    "fxlms_normalised", "ieej_drive", "study_fleet", "study_fxlms_map", "your_drive",
+}
+"""Chapters not yet converted to the teaching conventions (issue 15): remove a chapter's
+name when it is converted, and the tests below hold it to them from then on.  (The
+chapters converted before this set existed are not in it.)"""
+FRONT_MATTER = {"how_it_works", "explorers"}
+"""Pages before the parts: no exercises, but their checks are collapsed like a chapter's."""
+TEACHING = [p for p in CHAPTERS if p.stem not in PENDING_TEACHING]
+GRADED = [p for p in TEACHING if p.stem not in FRONT_MATTER]
 
 
 def cells(path):
@@ -105,3 +134,69 @@ def test_no_cell_ends_in_a_value_that_would_be_shown(path):
         if not (name in SHOWN or name.startswith(("ax.", "axes", "plotting.")) or name.endswith(".append")):
             stray.append((i, ast.unparse(value)[:40]))
     assert not stray, f"cells ending in a shown value (assign it to _): {stray}"
+
+
+CHECKING = re.compile(r"^\s*assert\b|\breport\.(assert_all|comparison_table)\(", re.M)
+SOLUTION_MARK = re.compile(r"\{solution-(start|end)\}")
+EXERCISE_TITLE = re.compile(r"^[`:]{3,}\{exercise\}[ \t]*(.*)$", re.M)
+
+
+def checking_cells_outside_solutions(path):
+    """(index, cell) of code cells that check something and are not inside a solution."""
+    inside, found = False, []
+    for i, c in enumerate(cells(path)):
+        if c["cell_type"] == "markdown":
+            for mark in SOLUTION_MARK.findall(source(c)):
+                inside = mark == "start"
+        elif c["cell_type"] == "code" and not inside and CHECKING.search(source(c)):
+            found.append((i, c))
+    return found
+
+
+def is_check_block(cell):
+    meta = cell.get("metadata", {})
+    prompt = meta.get("mystnb", {}).get("code_prompt_show", "")
+    return "hide-cell" in meta.get("tags", []) and prompt.startswith("Check")
+
+
+def test_pending_names_are_chapters():
+    names = {p.stem for p in CHAPTERS}
+    assert PENDING_TEACHING <= names, f"not chapters: {sorted(PENDING_TEACHING - names)}"
+    assert not PENDING_TEACHING & FRONT_MATTER
+
+
+def test_check_block_rule_tells_checks_from_solutions():
+    # the rule itself: a made-up chapter with a visible assert, a collapsed one and an
+    # assert inside a solution, in that order
+    fake = [{"cell_type": "code", "metadata": {}, "source": ["x = 1\n", "assert x == 1"]},
+            {"cell_type": "code", "metadata": {"tags": ["hide-cell"], "mystnb": {
+                "code_prompt_show": "Check: x"}}, "source": ["report.assert_all(rows)"]},
+            {"cell_type": "markdown", "metadata": {}, "source": ["```{solution-start} e\n"]},
+            {"cell_type": "code", "metadata": {}, "source": ["assert x"]},
+            {"cell_type": "markdown", "metadata": {}, "source": ["```{solution-end}\n"]}]
+    import tempfile
+    with tempfile.NamedTemporaryFile("w", suffix=".ipynb", delete=False) as f:
+        json.dump({"cells": fake}, f)
+    found = checking_cells_outside_solutions(pathlib.Path(f.name))
+    pathlib.Path(f.name).unlink()
+    assert [i for i, _ in found] == [0, 1]
+    assert [is_check_block(c) for _, c in found] == [False, True]
+
+
+@pytest.mark.parametrize("path", TEACHING, ids=lambda p: p.stem)
+def test_checks_are_collapsed_check_blocks(path):
+    visible = [i for i, c in checking_cells_outside_solutions(path) if not is_check_block(c)]
+    assert not visible, (f"cells {visible} assert or build the comparison outside a solution "
+                         "but are not collapsed: tag hide-cell and set mystnb.code_prompt_show "
+                         "to 'Check: ...'")
+
+
+@pytest.mark.parametrize("path", GRADED, ids=lambda p: p.stem)
+def test_exercises_are_graded(path):
+    md = "\n".join(source(c) for c in cells(path) if c["cell_type"] == "markdown")
+    titles = [t.strip() for t in EXERCISE_TITLE.findall(md)]
+    assert len(titles) >= 3, f"{len(titles)} exercises; a chapter needs at least three"
+    ungraded = [t for t in titles if not re.match(r"★{1,3}(?!★)\s", t)]
+    assert not ungraded, f"titles must start with ★, ★★ or ★★★ and a space: {ungraded}"
+    for kind in ("(derivation)", "(modelling)"):
+        assert any(kind in t for t in titles), f"no exercise marked {kind}: {titles}"
