@@ -6,10 +6,11 @@ text (``| a | b |``) or a stray repr (``True``, ``None``, ``<Figure ...>``), an 
 is empty, an output image has no numbered caption, a solution shows no executed output,
 an output image has fewer than 1.8 pixels per displayed pixel (figures are sent at
 twice their displayed size for projectors; SVG passes), an interactive figure whose
-sliders do not change its curves and read-out, or a code block, output, table or
-equation is wider than its column.  A full-page
-screenshot of every page is written to _build/screenshots/.  Run by `make check-html`
-after `make book`.
+sliders do not change its curves and read-out, a resource loaded from another host or
+a launch/repository link (Binder, Colab, GitHub, a thebe configuration), or a code
+block, output, table or equation is wider than its column.  A full-page screenshot of
+every page is written to _build/screenshots/.  Run by `make check-html` after
+`make book`.
 """
 
 import functools
@@ -48,6 +49,13 @@ const shown_width = i => i.clientWidth || parseFloat(i.getAttribute('width')) ||
 const lowres = out_imgs.filter(i => !/\.svg([?#]|$)/i.test(i.currentSrc || i.src))
   .filter(i => i.naturalWidth < 1.8 * shown_width(i))
   .map(i => `${(i.currentSrc || i.src).split('/').pop().slice(0, 12)}: ${i.naturalWidth} px shown at ${shown_width(i)}`);
+// nothing loaded from another host, no launch/repository links, no live-code setup
+const foreign = Array.from(document.querySelectorAll('script[src], link[href], img[src], iframe[src]'))
+  .map(e => e.src || e.href).filter(u => /^https?:/.test(u) && new URL(u).host !== location.host);
+const launch = Array.from(document.querySelectorAll('a[href]')).map(a => a.href)
+  .filter(u => /binder|colab\.research|github\.com|deepnote/i.test(u));
+if (Array.from(document.scripts).some(s => /binderOptions|thebe@|unpkg\.com/.test(s.textContent)))
+  launch.push('an inline live-code (thebe/Binder) configuration');
 const solutions = Array.from(document.querySelectorAll('.solution'));
 const empty_solutions = solutions.filter(s => !s.querySelector('.cell_output')).length;
 const wide = [];
@@ -57,7 +65,7 @@ for (const e of document.querySelectorAll('article pre, article .cell_output, ar
 }
 return {images: imgs.length, bad_imgs: bad_imgs, maths: maths.length, unrendered: unrendered, math_errors: errors,
         raw_tables: raw_tables, stray: stray, empty: empty, figures: out_imgs.length, uncaptioned: uncaptioned,
-        lowres: lowres,
+        lowres: lowres, foreign: foreign, launch: launch,
         solutions: solutions.length, empty_solutions: empty_solutions, wide: wide,
         height: document.documentElement.scrollHeight};
 """
@@ -173,6 +181,8 @@ def main():
             if state["lowres"]:
                 problems.append(f"{len(state['lowres'])} output images below 1.8 pixels per displayed "
                                 f"pixel (not retina), e.g. {state['lowres'][:3]}")
+            if state["foreign"] or state["launch"]:
+                problems.append(f"links to nowhere / outside the book: {(state['foreign'] + state['launch'])[:3]}")
             for ex in explorers:
                 if ex["problems"]:
                     problems.append(f"explorer {ex['id']}: {'; '.join(ex['problems'])}")
