@@ -37,7 +37,7 @@ MAX_CELL_LINES = 15    # lines of a code cell in a reading chapter
 
 PENDING_TEACHING = {
     "adaptive_notch", "beyond_summary", "estimation_filter", "fxlms_chirp",
-    "fxlms_normalised", "ieej_drive", "study_fleet", "study_fxlms_map", "your_drive",
+    "fxlms_normalised", "study_fleet", "study_fxlms_map", "your_drive",
 }
 """Chapters not yet converted to the teaching conventions (issue 15): remove a chapter's
 name when it is converted, and the tests below hold it to them from then on.  (The
