@@ -6,6 +6,12 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed-stamp
 NOTEBOOKS := $(wildcard book/*.ipynb)
+# One BLAS thread per process: the book's matrices are small (at most tens of states,
+# batched over drives), where threads only add overhead, and two pytest workers with
+# two threads each on a 2-core machine made batched expm 40x slower.
+export OPENBLAS_NUM_THREADS := 1
+export OMP_NUM_THREADS := 1
+export MKL_NUM_THREADS := 1
 
 .PHONY: book test unit nbval strip clean venv bench check-html
 

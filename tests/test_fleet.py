@@ -102,6 +102,13 @@ def test_evaluate_equals_the_per_drive_functions(model):
                               out["none"].pm_deg) or model == "derived"
 
 
+def test_evaluate_rejects_notches_for_another_number_of_drives():
+    drives = fleet.Fleet(F1, F2, XI, XI, np.zeros(3))
+    with pytest.raises(ValueError, match=r"notch b of strategy 'x' must have shape \(k,\) or \(3, k\)"):
+        fleet.evaluate(drives.plants(), hdd.controller(), {"x": [fleet.fixed_notches(5, 7400.0, 0.3)]},
+                       [100.0, 200.0])
+
+
 def test_evaluate_rejects_a_controller_at_another_rate():
     drives = fleet.Fleet(F1, F2, XI, XI, np.zeros(3))
     slow = control.ss([[0.5]], [[1.0]], [[1.0]], [[0.0]], dt=2 * paper.TS)

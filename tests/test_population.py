@@ -108,3 +108,22 @@ def test_product_form_rejects_modes_it_cannot_separate(f_hz, damping):
     # equal modes gave a factor 1.6e12 of error, 1e-6 apart a relative error of 0.3
     with pytest.raises(ValueError, match="f_hz and damping give poles closer than"):
         population.from_product(f_hz, damping, paper.KA, TS, TD)
+
+
+def test_real_block_form_equals_complex_modal_form(drives):
+    """state_space uses real 2x2 blocks for conjugate halves; the same plants with the
+    terms interleaved (so not in halves) take the complex path: same radii, same
+    responses."""
+    f1, f2, xi1, xi2 = drives
+    plants = population.from_product(np.column_stack([f1, f2]), np.column_stack([xi1, xi2]),
+                                     paper.KA, TS, TD)
+    order = [0, 2, 1, 3]                      # p1, conj p1, p2, conj p2
+    mixed = population.ModalPlants(plants.rigid, plants.integrator, plants.poles[:, order],
+                                   plants.residues[:, order], TS, TD)
+    assert population.state_space(plants)[0].dtype == float
+    assert population.state_space(mixed)[0].dtype == complex
+    ctrl = hdd.controller()
+    assert np.allclose(population.closed_loop_radius(plants, ctrl),
+                       population.closed_loop_radius(mixed, ctrl), rtol=1e-12)
+    f = np.linspace(100.0, 11000.0, 50)
+    assert np.allclose(population.response(plants, f), population.response(mixed, f), rtol=1e-12)

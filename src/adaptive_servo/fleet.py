@@ -16,7 +16,14 @@ import scipy.linalg
 
 from . import correction, hdd, notch, paper, population
 from ._checks import finite, finite_array, in_range, positive
+from ._fleet_kernels import loop_rows
 from .lti import filter_response, response_hz
+
+
+def _sampling(Ka, Ts, Td):
+    """Validated (Ka, Ts, Td): gain and sampling period > 0, delay in [0, Ts)."""
+    Ka, Ts = positive("Ka", Ka), positive("Ts", Ts)
+    return Ka, Ts, in_range("Td", Td, 0.0, Ts, high_open=True)
 
 
 def _mode_arrays(f1_hz, f2_hz, xi1, xi2, Ts):
@@ -46,9 +53,10 @@ def plant_response(f1_hz, f2_hz, xi1, xi2, f_hz, Ka=paper.KA, Ts=paper.TS, Td=pa
     ``hdd.plant`` (tested); :func:`adaptive_servo.population.response` is the faster
     modal route for well-separated underdamped modes.
     """
+    Ka, Ts, Td = _sampling(Ka, Ts, Td)
     f1_hz, f2_hz = _mode_arrays(f1_hz, f2_hz, xi1, xi2, Ts)
     f = finite_array("f_hz", f_hz, ndim=1)
-    A, B, C = _sampled_plant(f1_hz, f2_hz, xi1, xi2, positive("Ka", Ka), Ts, Td)
+    A, B, C = _sampled_plant(f1_hz, f2_hz, xi1, xi2, Ka, Ts, Td)
     z = np.exp(2j * np.pi * f * Ts)
     eye = np.eye(A.shape[1])
     out = np.empty((len(f1_hz), f.size), complex)
@@ -104,6 +112,7 @@ def closed_loop_system(f1_hz, f2_hz, xi1, xi2, notches=(), Ka=paper.KA, Ts=paper
     controller's and the notches' states.  Returns (M, Be, Bd, Cp, Dp) of
     :func:`adaptive_servo.population.closed_loop`.
     """
+    Ka, Ts, Td = _sampling(Ka, Ts, Td)
     f1_hz, f2_hz = _mode_arrays(f1_hz, f2_hz, xi1, xi2, Ts)
     if controller is None:
         controller = hdd.controller(Ts=Ts, Td=Td, Ka=Ka, estimator_model=estimator_model)
@@ -329,26 +338,41 @@ def evaluate(plants, controller, strategies, f_hz, chunk=1000):
     C = response_hz(controller, f)
     modes = plants.mode_hz
     cols = {name: {k: [] for k in LoopMetrics.__dataclass_fields__} for name in strategies}
+    for name, pairs in strategies.items():
+        for b, a in pairs:
+            for label, x in (("b", b), ("a", a)):
+                if np.ndim(x) not in (1, 2) or (np.ndim(x) == 2 and np.shape(x)[0] != n):
+                    raise ValueError(f"notch {label} of strategy {name!r} must have shape (k,) "
+                                     f"or ({n}, k), got {np.shape(x)}")
+    zinv = np.exp(-2j * np.pi * f * Ts)
     for lo in range(0, n, chunk):
         part = plants.rows(lo, lo + chunk)
         m = len(part)
-        PC = C * population.response(part, f)
-        near = np.abs(f[None, None, :] / modes[lo:lo + m, :, None] - 1) < 0.03
+        PC = np.ascontiguousarray(C * population.response(part, f))
         for name, pairs in strategies.items():
             pairs = [(np.broadcast_to(b, (n, np.shape(b)[-1]))[lo:lo + m],
                       np.broadcast_to(a, (n, np.shape(a)[-1]))[lo:lo + m]) for b, a in pairs]
-            L = PC
-            for b, a in pairs:
-                L = L * filter_response(b, a, f, Ts)
             c = cols[name]
-            for key, v in zip(("fc_hz", "pm_deg", "gm_db"), loop_metrics(L, f)):
+            out = [np.empty(m), np.empty(m), np.empty(m), np.empty((m, modes.shape[1]))]
+            loop_rows(PC, f, *_stacked(pairs, m, zinv), np.ascontiguousarray(modes[lo:lo + m]),
+                      *out)
+            for key, v in zip(("fc_hz", "pm_deg", "gm_db", "peak_db"), out):
                 c[key].append(v)
-            g = 20 * np.log10(np.abs(L))
-            c["peak_db"].append(np.where(near, g[:, None, :], -np.inf).max(axis=2))
             ctrl = with_notches(controller, pairs, m, Ts)
             c["stable"].append(population.closed_loop_radius(part, ctrl) < 1)
     return {name: LoopMetrics(**{k: np.concatenate(v) for k, v in c.items()})
             for name, c in cols.items()}
+
+
+def _stacked(pairs, m, zinv):
+    """Powers z^-k (F, K) and the notches' coefficients (notches, m, K), zero-padded, as :func:`adaptive_servo._fleet_kernels.loop_rows` takes them."""
+    K = max([1] + [max(np.shape(b)[-1], np.shape(a)[-1]) for b, a in pairs])
+    B = np.zeros((len(pairs), m, K))
+    A = np.zeros((len(pairs), m, K))
+    for q, (b, a) in enumerate(pairs):
+        B[q, :, :np.shape(b)[-1]] = finite_array("b", b)
+        A[q, :, :np.shape(a)[-1]] = finite_array("a", a)
+    return zinv[:, None] ** np.arange(K), B, A
 
 
 def margin_loss(metrics, gm_min_db=3.0, pm_min_deg=30.0):

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import control
 import numpy as np
 
+from ._fleet_kernels import modal_rows
 from ._checks import finite_array, in_range, positive
 from .lti import sampling_period, ss_arrays
 
@@ -160,35 +161,53 @@ def response(plants, f_hz):
     Ts, Td = plants.Ts, plants.Td
     zinv = np.exp(-2j * np.pi * f * Ts)[None, :]
     lam, g0, g1 = _hold_terms(plants)
-    modes = np.sum((g0[:, :, None] * zinv[:, None, :] + g1[:, :, None] * zinv[:, None, :] ** 2)
-                   / (1 - lam[:, :, None] * zinv[:, None, :]), axis=1)
     b0 = np.array([(Ts - Td) ** 2 / 2, Ts - Td])
     b1 = np.array([(2 * Ts - Td) * Td / 2, Td])
     num = (b0[0] * zinv + b1[0] * zinv**2) * (1 - zinv) + Ts * zinv * (b0[1] * zinv + b1[1] * zinv**2)
     rigid = plants.rigid[:, None] * num / (1 - zinv) ** 2
     integ = plants.integrator[:, None] * ((Ts - Td) * zinv + Td * zinv**2) / (1 - zinv)
-    return rigid + integ + modes
+    out = np.ascontiguousarray(rigid + integ, complex)
+    # the modal terms row by row, compiled: no (drives, terms, frequencies) temporary
+    modal_rows(np.ascontiguousarray(lam), np.ascontiguousarray(g0), np.ascontiguousarray(g1),
+               np.ascontiguousarray(zinv[0]), out)
+    return out
 
 
 def state_space(plants):
-    """Batched discrete state space (A, B, C) of the plants, complex modal coordinates.
+    """Batched discrete state space (A, B, C) of the plants; y = C x, no direct term.
 
-    States: one per modal term, a unit double integrator (position and velocity, read
-    with the gains of rigid/s^2 and integrator/s, which share its poles at s = 0), and
-    the previous input (the delay); y = C x (no direct term).
+    States: the modal terms, a unit double integrator (position and velocity, read with
+    the gains of rigid/s^2 and integrator/s, which share its poles at s = 0), and the
+    previous input (the delay).  When the modes come as conjugate halves (poles[:, m:]
+    = conj(poles[:, :m]), as the constructors store them) each pair is one real 2x2
+    rotation block (the real and imaginary parts of the first term; the pair's output
+    is twice the real part), so the arrays are real and eigenvalues cost a real
+    eigensolver; otherwise the modal coordinates are complex.
     """
     n, m = plants.poles.shape
     Ts, Td = plants.Ts, plants.Td
     lam, g0, g1 = _hold_terms(plants)
+    h = m // 2
+    paired = m % 2 == 0 and np.allclose(plants.poles[:, h:], np.conj(plants.poles[:, :h])) \
+        and np.allclose(plants.residues[:, h:], np.conj(plants.residues[:, :h]))
     k = m + 3
-    A = np.zeros((n, k, k), complex)
-    B = np.zeros((n, k), complex)
-    C = np.zeros((n, k), complex)
-    idx = np.arange(m)
-    A[:, idx, idx] = lam
-    A[:, :m, k - 1] = g1
-    B[:, :m] = g0
-    C[:, :m] = 1.0
+    dtype = float if paired else complex
+    A = np.zeros((n, k, k), dtype)
+    B = np.zeros((n, k), dtype)
+    C = np.zeros((n, k), dtype)
+    if paired:
+        re, im = np.arange(0, m, 2), np.arange(1, m, 2)
+        lr, li = lam[:, :h].real, lam[:, :h].imag
+        A[:, re, re], A[:, re, im], A[:, im, re], A[:, im, im] = lr, -li, li, lr
+        A[:, re, k - 1], A[:, im, k - 1] = g1[:, :h].real, g1[:, :h].imag
+        B[:, re], B[:, im] = g0[:, :h].real, g0[:, :h].imag
+        C[:, re] = 2.0
+    else:
+        idx = np.arange(m)
+        A[:, idx, idx] = lam
+        A[:, :m, k - 1] = g1
+        B[:, :m] = g0
+        C[:, :m] = 1.0
     A[:, m, m], A[:, m, m + 1], A[:, m + 1, m + 1] = 1.0, Ts, 1.0
     A[:, m, k - 1] = (2 * Ts - Td) * Td / 2
     A[:, m + 1, k - 1] = Td

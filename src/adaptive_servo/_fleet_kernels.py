@@ -1,0 +1,81 @@
+"""Compiled inner loops of the fleet engine: a whole fleet's responses and loop metrics
+without (drives x frequencies) temporaries.
+
+The numpy forms (:func:`adaptive_servo.population.response`,
+:func:`adaptive_servo.fleet.loop_metrics`) stay the reference; tests hold these
+kernels to them.  A drive's loop gain is built, measured and dropped one row at a time,
+so 10,000 drives x 1,500 frequencies x 8 notch strategies cost a few seconds instead of
+allocating gigabytes of complex arrays.
+"""
+
+import math
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True)
+def modal_rows(lam, g0, g1, zinv, out):
+    """out[i, j] += sum_k (g0 z^-1 + g1 z^-2) / (1 - lam z^-1) over the modal terms k
+    of drive i, at z^-1 = zinv[j] (the ZOH-with-delay terms of population.response)."""
+    n, m = lam.shape
+    for i in range(n):
+        for j in range(zinv.size):
+            zi = zinv[j]
+            acc = 0j
+            for k in range(m):
+                acc += (g0[i, k] * zi + g1[i, k] * zi * zi) / (1 - lam[i, k] * zi)
+            out[i, j] += acc
+
+
+@njit(cache=True)
+def _sign(x):
+    return (x > 0) - (x < 0)
+
+
+@njit(cache=True)
+def loop_rows(PC, f, zpow, b, a, mode_hz, fc, pm, gm, peak):
+    """Metrics of L = PC * prod_q B_q/A_q per drive (rows of PC), as
+    :func:`adaptive_servo.fleet.loop_metrics` computes them, plus the largest gain [dB]
+    within 3 % of each mode.
+
+    ``zpow`` (F, K): powers z^-m at each frequency; ``b``, ``a`` (notches, drives, K):
+    each notch's coefficients per drive, zero-padded; ``mode_hz`` (drives, modes).
+    """
+    n, F = PC.shape
+    nq, K = b.shape[0], zpow.shape[1]
+    L = np.empty(F, np.complex128)
+    mag = np.empty(F)
+    for i in range(n):
+        for j in range(F):
+            v = PC[i, j]
+            for q in range(nq):
+                num = 0j
+                den = 0j
+                for m in range(K):
+                    num += b[q, i, m] * zpow[j, m]
+                    den += a[q, i, m] * zpow[j, m]
+                v = v * (num / den)
+            L[j] = v
+            mag[j] = math.log(abs(v))
+        fc[i] = np.nan
+        pm[i] = np.nan
+        for j in range(F - 1):
+            if mag[j] > 0 and mag[j + 1] <= 0:
+                t = mag[j] / (mag[j] - mag[j + 1])
+                fc[i] = f[j] + t * (f[j + 1] - f[j])
+                Lc = -(L[j] + t * (L[j + 1] - L[j]))
+                pm[i] = math.degrees(math.atan2(Lc.imag, Lc.real))
+                break
+        g = np.inf
+        for j in range(F - 1):
+            if (_sign(-L[j].imag) != _sign(-L[j + 1].imag) and -L[j].real > 0
+                    and f[j] > fc[i]):
+                g = min(g, -20 * math.log10(abs(L[j])))
+        gm[i] = g
+        for k in range(mode_hz.shape[1]):
+            best = -np.inf
+            for j in range(F):
+                if abs(f[j] / mode_hz[i, k] - 1) < 0.03:
+                    best = max(best, 20 * math.log10(abs(L[j])))
+            peak[i, k] = best
