@@ -207,7 +207,7 @@ def test_fits_recover_known_filters():
     (lambda m: fxlms.second_order(0.0, 50.0), "zeta must be > 0"),
 ])
 def test_bad_input_raises(models, call, fragment):
-    with pytest.raises(ValueError, match=fragment):
+    with pytest.raises((ValueError, TypeError), match=fragment):
         call(models)
 
 

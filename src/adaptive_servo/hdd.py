@@ -17,8 +17,8 @@ import scipy.linalg
 from scipy.optimize import brentq
 
 from . import paper
-from ._checks import below_nyquist, finite, finite_array, in_range, positive
-from .lti import response_hz, sampling_period
+from ._checks import below_nyquist, count, finite, finite_array, in_range, positive, system
+from .lti import response_hz
 
 DEFAULT_MODES = ((paper.MODE1_HZ_ESTIMATED, 0.03), (paper.MODE2_HZ_ESTIMATED, 0.03))
 """Resonance modes ((f_hz, damping), ...) used when none are given.
@@ -102,9 +102,10 @@ def delay_matrices(sys, Ts, Td):
     """
     Ts = positive("Ts", Ts)
     Td = in_range("Td", Td, 0.0, Ts, high_open=True)
-    if not control.isctime(sys, strict=True):
-        raise ValueError(f"sys must be a continuous-time system, got dt={sys.dt!r}")
-    A, B = np.asarray(sys.A, float), np.asarray(sys.B, float)
+    if not isinstance(sys, (control.StateSpace, control.TransferFunction)) \
+            or not control.isctime(sys, strict=True):
+        raise ValueError(f"sys must be a continuous-time system, got {sys!r:.60}")
+    A, B = (np.asarray(m, float) for m in control.ssdata(sys)[:2])
     Phi, _ = _zoh_pair(A, B, Ts)
     Phi_rest, Gamma0 = _zoh_pair(A, B, Ts - Td)
     _, Gamma_delay = _zoh_pair(A, B, Td)
@@ -329,7 +330,7 @@ def fit_gain_and_delay(target_crossover_hz, target_pm_deg, modes=DEFAULT_MODES,
     g_lo, g_hi = (positive(f"gain_range[{i}]", g) for i, g in enumerate(gain_range))
     d_lo, d_hi = (finite(f"delay_range[{i}]", d) for i, d in enumerate(delay_range))
     gain, delay = 1.0, 0.0
-    for _ in range(int(positive("iterations", iterations))):
+    for _ in range(count("iterations", iterations, 1)):
         gain = brentq(lambda k: crossover_hz(perturbed_loop(k, delay, modes))
                       - target_crossover_hz, g_lo, g_hi, xtol=1e-14)
         delay = brentq(lambda d: phase_margin_deg(perturbed_loop(gain, d, modes))
@@ -372,7 +373,8 @@ def excitation_to_pes(modes=DEFAULT_MODES, notches=(), *, Ka=paper.KA, Ts=paper.
 # --- margins (frequency_response lives in lti and is re-exported here) ---------------
 
 def _f_grid(loop, n=4000, f_min_hz=10.0):
-    return np.geomspace(f_min_hz, 0.5 / sampling_period(loop) * (1 - 1e-6), n)
+    Ts = system("loop", loop)
+    return np.geomspace(below_nyquist("f_min_hz", f_min_hz, Ts), 0.5 / Ts * (1 - 1e-6), n)
 
 
 def crossover_hz(loop, f_min_hz=10.0):
@@ -426,11 +428,11 @@ def gain_margin_db(loop, f_min_hz=10.0):
 
 def peak_gain_db(loop, f_lo_hz, f_hi_hz, n=2000):
     """(peak abs(L) in dB, frequency in Hz) of the loop gain over [f_lo_hz, f_hi_hz]."""
-    f_lo_hz = below_nyquist("f_lo_hz", f_lo_hz, loop.dt)
+    f_lo_hz = below_nyquist("f_lo_hz", f_lo_hz, system("loop", loop))
     f_hi_hz = below_nyquist("f_hi_hz", f_hi_hz, loop.dt)
     if f_hi_hz <= f_lo_hz:
         raise ValueError(f"f_hi_hz must exceed f_lo_hz, got [{f_lo_hz:g}, {f_hi_hz:g}]")
-    f = np.linspace(f_lo_hz, f_hi_hz, n)
+    f = np.linspace(f_lo_hz, f_hi_hz, count("n", n, 2))
     g = 20 * np.log10(np.abs(response_hz(loop, f)))
     i = int(np.argmax(g))
     return float(g[i]), float(f[i])
@@ -438,9 +440,10 @@ def peak_gain_db(loop, f_lo_hz, f_hi_hz, n=2000):
 
 def is_stable(sys):
     """True when every pole of the discrete system lies strictly inside the unit circle."""
-    return bool(np.all(np.abs(np.linalg.eigvals(np.asarray(sys.A, float))) < 1.0))
+    system("sys", sys, siso=False)
+    return bool(np.all(np.abs(np.linalg.eigvals(np.asarray(control.ss(sys).A))) < 1.0))
 
 
 def closed_loop_stable(loop):
     """Stability of the unity feedback loop 1/(1 + L)."""
-    return is_stable(control.feedback(loop, 1, sign=-1))
+    return bool(system("loop", loop)) and is_stable(control.feedback(control.ss(loop), 1, sign=-1))

@@ -4,15 +4,12 @@ import numpy as np
 import control
 from numba import njit
 
-from ._checks import finite_array, positive
+from ._checks import finite_array, positive, system
 
 
 def sampling_period(sys):
     """dt of a discrete system; a continuous one (dt 0 or None) or dt=True is an error."""
-    Ts = sys.dt
-    if not Ts or Ts is True:
-        raise ValueError(f"sys must be discrete with a numeric dt, got dt={Ts!r}")
-    return float(Ts)
+    return system("sys", sys, siso=False)
 
 
 def shared_dt(**systems):
@@ -20,13 +17,7 @@ def shared_dt(**systems):
     ValueError naming the first system that is not discrete or runs at another rate."""
     Ts = None
     for name, sys in systems.items():
-        if not isinstance(sys, (control.StateSpace, control.TransferFunction)):
-            raise ValueError(f"{name} must be a discrete control.StateSpace or "
-                             f"TransferFunction, got {type(sys).__name__}")
-        try:
-            dt = sampling_period(sys)
-        except ValueError:
-            raise ValueError(f"{name} must be discrete with a numeric dt, got dt={sys.dt!r}") from None
+        dt = system(name, sys)                  # SISO: every caller is a SISO loop
         if Ts is None:
             Ts = dt
         elif not np.isclose(dt, Ts, rtol=1e-9, atol=0.0):
@@ -43,7 +34,7 @@ def response_hz(sys, f_hz):
     FrequencyResponseData object.
     """
     f = np.atleast_1d(finite_array("f_hz", f_hz, ndim=(0, 1)))
-    Ts = sampling_period(sys)
+    Ts = system("sys", sys)
     sys = control.ss(sys)
     A, B, C, D = (np.asarray(m, complex) for m in (sys.A, sys.B, sys.C, sys.D))
     z = np.exp(2j * np.pi * f * Ts)
@@ -85,14 +76,15 @@ def filter_response(b, a, f_hz, Ts):
 
 def zoh(sys, Ts):
     """Zero-order-hold sampling of a continuous system (python-control's c2d)."""
+    if not isinstance(sys, (control.StateSpace, control.TransferFunction)) or sys.dt:
+        raise ValueError(f"sys must be a continuous control system, got {sys!r:.60}")
     return control.c2d(control.ss(sys), positive("Ts", Ts), "zoh")
 
 
 def ss_arrays(sys):
     """(A, B, C, D) of a SISO state-space system as contiguous float arrays, B and C 1-D."""
+    system("sys", sys)
     sys = control.ss(sys)
-    if sys.ninputs != 1 or sys.noutputs != 1:
-        raise ValueError(f"sys must be SISO, got {sys.ninputs} inputs and {sys.noutputs} outputs")
     A = np.ascontiguousarray(np.asarray(sys.A, float))
     B = np.ascontiguousarray(np.asarray(sys.B, float)[:, 0])
     C = np.ascontiguousarray(np.asarray(sys.C, float)[0, :])
@@ -138,7 +130,7 @@ def simulate(sys, u):
     (tested to 1e-12), in one compiled loop: python-control steps its state in a Python
     loop, which made the 40,000-sample closed-loop runs of the book cost 0.1 s each.
     """
-    sampling_period(sys)
+    system("sys", sys)
     u = finite_array("u", u, ndim=1)
     A, B, C, D = ss_arrays(sys)
     y = np.empty(u.size)
