@@ -112,7 +112,7 @@ CASES = [
     (theorem.ultimate_error, (X, -1e-3), {}, ValueError, "mu must be > 0"),
     (theorem.excursion_threshold, (X, [1e-3, 1e-4]), {}, ValueError, "mus must be a strictly increasing"),
     # experiment
-    (experiment.simulate, (experiment.MODE1, 0), {}, ValueError, "n must be > 0"),
+    (experiment.simulate, (experiment.MODE1, 0), {}, ValueError, "n must be an integer >= 1"),
     (correction.tone_responses, (X, [7000.0, 20000.0], TS), {}, ValueError, "tones_hz\\[1\\] must lie in"),
     (correction.tone_responses, (X[:3], [7000.0, 7100.0], TS), {}, ValueError, "record must hold at least"),
     (correction.open_loop_from_closed, ([1.0, 2.0], [1.0]), {}, ValueError, "must have one shape"),

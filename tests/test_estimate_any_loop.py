@@ -56,11 +56,11 @@ def test_estimate_rejects_bad_input():
     tones, bpf = [4900.0, 5000.0, 5100.0], estimator.bandpass(5000.0, 0.6, TS)
     with pytest.raises(ValueError, match="loop must be an adaptive_servo.Loop"):
         experiment.estimate("drive", tones, bpf)
-    with pytest.raises(ValueError, match="n must be at least 1000"):
+    with pytest.raises(ValueError, match="n must be an integer >= 1000"):
         experiment.estimate(loop, tones, bpf, n=500)
     with pytest.raises(ValueError, match="noise must be None or an experiment.Noise"):
         experiment.estimate(loop, tones, bpf, noise=2.0)
-    with pytest.raises(ValueError, match=r"settle must lie in \[0, 10000\]"):
+    with pytest.raises(ValueError, match=r"settle must be an integer in \[0, 10000\]"):
         experiment.estimate(loop, tones, bpf, settle=-1)
 
 

@@ -140,3 +140,26 @@ def system(name, sys, Ts=None, *, siso=True):
     if Ts is not None and not np.isclose(float(dt), Ts, rtol=1e-9, atol=0.0):
         raise ValueError(f"{name}.dt must equal Ts = {Ts!r}, got {dt!r}")
     return float(dt)
+
+
+def filter_pair(name, pair):
+    """A filter (b, a) in powers of z^-1: two finite 1-D coefficient arrays, a[0] != 0."""
+    if isinstance(pair, (str, bytes)) or np.ndim(pair) == 0 and not isinstance(pair, tuple):
+        raise TypeError(f"{name} must be a pair (b, a) of coefficient arrays, got {pair!r:.60}")
+    try:
+        b, a = pair
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a pair (b, a) of coefficient arrays, "
+                         f"got {pair!r:.60}") from None
+    b, a = finite_array(f"{name} b", b, ndim=1), finite_array(f"{name} a", a, ndim=1)
+    if b.size == 0 or a.size == 0 or a[0] == 0:
+        raise ValueError(f"{name} must have nonempty b and a with a[0] != 0, got {pair!r:.60}")
+    return b, a
+
+
+def instance(name, value, cls):
+    """``value`` itself if it is a ``cls``; TypeError naming the argument otherwise."""
+    if not isinstance(value, cls):
+        raise TypeError(f"{name} must be a {cls.__module__.split('.')[-1]}.{cls.__name__}, "
+                        f"got {type(value).__name__}")
+    return value

@@ -14,7 +14,8 @@ import numpy as np
 from scipy import signal
 
 from . import estimator, hdd, lti, paper
-from ._checks import finite_array, positive
+from ._checks import (below_nyquist, count, filter_pair, finite_array, in_range, instance,
+                      positive)
 from .correction import corrected_from_pes
 
 PES_COUNTS_PER_UNIT = 2.0**15
@@ -37,6 +38,11 @@ class Noise:
     nrro_corner_hz: float = 500.0
     measurement_rms: float = 2.0
 
+    def __post_init__(self):
+        in_range("nrro_rms", self.nrro_rms, 0.0, np.inf)
+        positive("nrro_corner_hz", self.nrro_corner_hz)
+        in_range("measurement_rms", self.measurement_rms, 0.0, np.inf)
+
 
 NO_NOISE = Noise(0.0, 500.0, 0.0)
 
@@ -50,6 +56,17 @@ class Scenario:
     modes: tuple = hdd.DEFAULT_MODES
     noise: Noise = field(default_factory=Noise)
     Ts: float = paper.TS
+
+    def __post_init__(self):
+        finite_array("tones_hz", self.tones_hz, ndim=1)
+        filter_pair("bpf", self.bpf)
+        hdd._check_modes(self.modes, positive("Ts", self.Ts))
+        instance("noise", self.noise, Noise)
+
+
+def _scenario(scenario, amplitude=1.0):
+    """The scenario, checked, and the tone amplitude (> 0)."""
+    return instance("scenario", scenario, Scenario), positive("amplitude", amplitude)
 
 
 def printed_bpf(spec):
@@ -80,6 +97,10 @@ class Run:
 
 def noise_to_pes(noise, n, Ts, rng):
     """Output noise (NRRO + measurement) in counts, before the loop acts on it."""
+    instance("noise", noise, Noise)
+    instance("rng", rng, np.random.Generator)
+    n = count("n", n, 1)
+    below_nyquist("noise.nrro_corner_hz", noise.nrro_corner_hz, positive("Ts", Ts))
     b, a = signal.butter(2, noise.nrro_corner_hz, fs=1.0 / Ts)
     raw = signal.lfilter(b, a, rng.standard_normal(n))
     raw *= noise.nrro_rms / max(np.std(raw), 1e-300)
@@ -93,16 +114,18 @@ def simulate(scenario, n=20000, seed=0, settle=2000, amplitude=1.0):
     (:data:`PES_COUNTS_PER_UNIT`); the first ``settle`` samples of the filtered PES are
     the loop's transient and are excluded from :attr:`Run.x`.
     """
-    n = int(positive("n", n))
+    n = count("n", n, 1)
+    scenario, amplitude = _scenario(scenario, amplitude)
+    settle = count("settle", settle, 0, n - 1)
     Ts = scenario.Ts
-    rng = np.random.default_rng(seed)
+    rng = np.random.default_rng(count("seed", seed))
     ext = estimator.excitation(scenario.tones_hz, Ts, n, amplitude)
     d = None
     if scenario.noise.nrro_rms or scenario.noise.measurement_rms:
         d = noise_to_pes(scenario.noise, n, Ts, rng) / PES_COUNTS_PER_UNIT
     pes = closed_loop_pes(hdd.paper_loop(scenario.modes, Ts=Ts), ext, d) * PES_COUNTS_PER_UNIT
     b, a = scenario.bpf
-    return Run(ext, pes, signal.lfilter(b, a, pes), int(settle))
+    return Run(ext, pes, signal.lfilter(b, a, pes), settle)
 
 
 def closed_loop_pes(loop, excitation, output_noise=None):
@@ -112,8 +135,11 @@ def closed_loop_pes(loop, excitation, output_noise=None):
     None) is added to the position before it is read.  Units: those of the loop (the
     paper-1 scenarios scale to DSP counts around it).
     """
-    pes = lti.simulate(loop.excitation_to_pes(), excitation)
+    pes = lti.simulate(_loop(loop).excitation_to_pes(), excitation)
     if output_noise is not None:
+        if np.shape(output_noise) != np.shape(excitation):
+            raise ValueError(f"output_noise must have the shape of excitation "
+                             f"{np.shape(excitation)}, got {np.shape(output_noise)}")
         pes = pes - lti.simulate(loop.sensitivity(), output_noise)
     return pes
 
@@ -121,6 +147,7 @@ def closed_loop_pes(loop, excitation, output_noise=None):
 def tone_amplitudes(scenario, amplitude=1.0):
     """Steady-state amplitude of each tone in the band-passed PES [counts], from the
     frequency responses (no simulation): abs(P S) abs(H_BPF) per tone."""
+    scenario, amplitude = _scenario(scenario, amplitude)
     to_pes = hdd.excitation_to_pes(scenario.modes, Ts=scenario.Ts)
     h_bpf = lti.filter_response(*scenario.bpf, scenario.tones_hz, scenario.Ts)
     return (amplitude * PES_COUNTS_PER_UNIT
@@ -143,21 +170,21 @@ def simulate_drift(scenario, f1_hz, f2_hz, block=227, seed=0, amplitude=1.0):
     f2_hz = finite_array("f2_hz", f2_hz, ndim=1)
     if f1_hz.shape != f2_hz.shape:
         raise ValueError(f"f1_hz and f2_hz must have one shape, got {f1_hz.shape} and {f2_hz.shape}")
-    if int(block) < 1:
-        raise ValueError(f"block must be an integer >= 1, got {block!r}")
+    block = count("block", block, 1)
+    scenario, amplitude = _scenario(scenario, amplitude)
     n = f1_hz.size
     Ts = scenario.Ts
-    starts = np.arange(0, n, int(block))
+    starts = np.arange(0, n, block)
     (fa, xa), (fb, xb) = scenario.modes
     M, Be, Bd, Cp, Dp = fleet.closed_loop_system(f1_hz[starts], f2_hz[starts], np.full(starts.size, xa),
                                                  np.full(starts.size, xb), Ts=Ts)
-    rng = np.random.default_rng(seed)
+    rng = np.random.default_rng(count("seed", seed))
     ext = estimator.excitation(scenario.tones_hz, Ts, n, amplitude)
     d = noise_to_pes(scenario.noise, n, Ts, rng) / PES_COUNTS_PER_UNIT
     pes = np.empty(n)
     # inputs (excitation, output noise): the excitation has no direct feedthrough
     lti._run_blocks(M, np.stack([Be, Bd], axis=2), Cp, np.column_stack([np.zeros(starts.size), Dp]),
-                   int(block), np.column_stack([ext, d]), pes)
+                   block, np.column_stack([ext, d]), pes)
     pes *= PES_COUNTS_PER_UNIT
     b, a = scenario.bpf
     return Run(ext, pes, signal.lfilter(b, a, pes), 2000)
@@ -196,10 +223,18 @@ class Estimate:
     settle: int
 
 
+def _loop(loop):
+    from .loop import Loop
+    if not isinstance(loop, Loop):
+        raise ValueError(f"loop must be an adaptive_servo.Loop, got {type(loop).__name__}")
+    return loop
+
+
 def settle_samples(loop, n):
     """Samples until the loop's slowest closed-loop pole has decayed by e^-7 (within
     [200, n // 4]): the transient the estimator must not see."""
-    r = np.max(np.abs(np.linalg.eigvals(np.asarray(loop.excitation_to_pes().A, float))))
+    n = count("n", n, 1)
+    r = np.max(np.abs(np.linalg.eigvals(np.asarray(_loop(loop).excitation_to_pes().A, float))))
     k = 200 if r <= 0 else int(np.ceil(7.0 / max(-np.log(r), 1e-12)))
     return int(np.clip(k, 200, max(200, n // 4)))
 
@@ -216,19 +251,14 @@ def estimate(loop, tones_hz, bpf, *, n=20000, seed=0, amplitude=1.0, noise=None,
     samples (default :func:`settle_samples`) are the loop's transient and are not used.
     Returns an :class:`Estimate`.
     """
-    from .loop import Loop
-    if not isinstance(loop, Loop):
-        raise ValueError(f"loop must be an adaptive_servo.Loop, got {type(loop).__name__}")
-    n = int(positive("n", n))
-    if n < 1000:
-        raise ValueError(f"n must be at least 1000 samples, got {n}")
-    b, a = (finite_array(f"bpf {k}", c, ndim=1) for k, c in zip("ba", bpf))
+    _loop(loop)
+    n = count("n", n, 1000)
+    b, a = filter_pair("bpf", bpf)
+    amplitude, seed = positive("amplitude", amplitude), count("seed", seed)
     if noise is not None and not isinstance(noise, Noise):
         raise ValueError(f"noise must be None or an experiment.Noise, got {noise!r}")
     Ts = loop.Ts
-    settle = settle_samples(loop, n) if settle is None else int(settle)
-    if not 0 <= settle <= n // 2:
-        raise ValueError(f"settle must lie in [0, {n // 2}], got {settle}")
+    settle = settle_samples(loop, n) if settle is None else count("settle", settle, 0, n // 2)
     ext = estimator.excitation(tones_hz, Ts, n, amplitude)
     d = None
     if noise is not None and (noise.nrro_rms or noise.measurement_rms):
