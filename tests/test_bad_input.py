@@ -189,7 +189,7 @@ CASES = [
     (fxlms.convergence_time_s, ([1.0, 0.5], T2, 1.5), {}, ValueError, "level must lie in \\(0, 1\\)"),
     (fxlms.growth_steps, ([1.0, NAN],), {}, ValueError, "eps_norm must contain only finite"),
     (bias.expected_autocorrelation, (experiment.MODE1, -1), {}, ValueError, "lags must be an integer >= 0"),
-    (bias.simulate_open_loop, (experiment.MODE1, 100), {"settle": 200}, ValueError, "settle must lie in"),
+    (bias.simulate_open_loop, (experiment.MODE1, 100), {"settle": 200}, ValueError, "settle must be an integer in"),
     (bias.mode_for_lambda_star, (1.5, experiment.MODE1, 0), {}, ValueError, "lam must lie in"),
     (bias.mode_for_lambda_star, (-0.4, experiment.MODE1, 0), {"bracket_hz": (8000.0, 7000.0)}, ValueError,
      "bracket_hz must be increasing"),

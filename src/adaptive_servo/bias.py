@@ -15,7 +15,7 @@ import numpy as np
 from scipy import signal
 
 from . import estimator, experiment, hdd, lti
-from ._checks import below_nyquist, finite, finite_array, in_range, positive
+from ._checks import below_nyquist, count, finite, finite_array, in_range, instance, positive
 from .experiment import PES_COUNTS_PER_UNIT, Run, predicted_lambda_star
 
 
@@ -39,13 +39,27 @@ def scaled_noise(scale, noise=experiment.Noise()):
     scale = finite("scale", scale)
     if scale < 0:
         raise ValueError(f"scale must be >= 0, got {scale!r}")
+    instance("noise", noise, experiment.Noise)
     return dataclasses.replace(noise, nrro_rms=noise.nrro_rms * scale,
                                measurement_rms=noise.measurement_rms * scale)
 
 
+def _scenario(scenario):
+    return instance("scenario", scenario, experiment.Scenario)
+
+
+def _mode_index(scenario, mode_index):
+    """An index into the scenario's modes (mode_index must be in [0, modes - 1])."""
+    try:
+        return count("mode_index", mode_index, 0, len(scenario.modes) - 1)
+    except ValueError:
+        raise ValueError(f"mode_index must be in [0, {len(scenario.modes) - 1}], "
+                         f"got {mode_index!r}") from None
+
+
 def estimate_hz(scenario, noise=True):
     """Frequency (22) of the expected lambda* = R(1)/R(0) (21) of ``scenario`` [Hz]."""
-    R = expected_autocorrelation(scenario, 1, noise=noise)
+    R = expected_autocorrelation(_scenario(scenario), 1, noise=noise)
     return float(estimator.frequency_hz(R[1] / R[0], scenario.Ts))
 
 
@@ -53,18 +67,14 @@ def bias_hz(scenario, mode_index=0, noise=False):
     """Expected estimate (21)/(22) minus the true frequency of mode ``mode_index`` [Hz].
 
     Noise-free by default (the closed-loop tone weighting alone)."""
-    if mode_index not in range(len(scenario.modes)):
-        raise ValueError(f"mode_index must be in [0, {len(scenario.modes) - 1}], "
-                         f"got {mode_index!r}")
+    mode_index = _mode_index(_scenario(scenario), mode_index)
     return estimate_hz(scenario, noise) - float(scenario.modes[mode_index][0])
 
 
 def estimate_curve_hz(scenario, mode_index, modes_hz, noise=True):
     """Expected estimate (22) of lambda* (21) for each true position in ``modes_hz`` of
     mode ``mode_index`` (damping and the other mode as in ``scenario``) [Hz]."""
-    if mode_index not in range(len(scenario.modes)):
-        raise ValueError(f"mode_index must be in [0, {len(scenario.modes) - 1}], "
-                         f"got {mode_index!r}")
+    mode_index = _mode_index(_scenario(scenario), mode_index)
     modes_hz = finite_array("modes_hz", modes_hz, ndim=1)
     out = []
     for f_hz in modes_hz:
@@ -77,7 +87,7 @@ def estimate_curve_hz(scenario, mode_index, modes_hz, noise=True):
 def noise_alone(scenario):
     """(lambda, share) of the band-passed noise alone: its own R(1)/R(0) of (21), and its
     share of the total expected R(0) (tones + noise) of ``scenario``."""
-    nz = scenario.noise
+    nz = _scenario(scenario).noise
     if not (nz.nrro_rms or nz.measurement_rms):
         raise ValueError(f"scenario.noise must have a nonzero RMS value, got {nz!r}")
     R_noise = expected_autocorrelation(scenario, 1, amplitude=0.0)
@@ -107,10 +117,9 @@ def expected_autocorrelation(scenario, lags=2, amplitude=1.0, noise=True, grid=1
     spectrum of the Butterworth low-pass and the white measurement noise scaled to
     their RMS values, as :func:`~adaptive_servo.experiment.noise_to_pes` draws them.
     """
-    Ts = scenario.Ts
-    if int(lags) != lags or lags < 0:
-        raise ValueError(f"lags must be an integer >= 0, got {lags!r}")
-    lags = np.arange(int(lags) + 1)
+    Ts = _scenario(scenario).Ts
+    lags = np.arange(count("lags", lags) + 1)
+    amplitude, grid = in_range("amplitude", amplitude, 0.0, np.inf), count("grid", grid, 16)
     tones = np.asarray(scenario.tones_hz, float)
     nz = scenario.noise
     with_noise = noise and (nz.nrro_rms or nz.measurement_rms)
@@ -166,9 +175,8 @@ class LambdaStarParts:
 
 def lambda_star_parts(scenario, mode_index):
     """:class:`LambdaStarParts` of ``scenario`` for its mode ``mode_index`` (0 or 1)."""
+    mode_index = _mode_index(_scenario(scenario), mode_index)
     modes = scenario.modes
-    if mode_index not in range(len(modes)):
-        raise ValueError(f"mode_index must be in [0, {len(modes) - 1}], got {mode_index!r}")
     Ts = scenario.Ts
     tones = np.asarray(scenario.tones_hz, float)
     h_bpf = np.abs(lti.filter_response(*scenario.bpf, tones, Ts))
@@ -195,8 +203,7 @@ def mode_for_lambda_star(lam, scenario, mode_index, *, damping=None, noise=True,
     import dataclasses
     from scipy.optimize import brentq
     lam = in_range("lam", lam, -1.0, 1.0)
-    if mode_index not in range(len(scenario.modes)):
-        raise ValueError(f"mode_index must be in [0, {len(scenario.modes) - 1}], got {mode_index!r}")
+    mode_index = _mode_index(_scenario(scenario), mode_index)
     f0, z0 = scenario.modes[mode_index]
     z = z0 if damping is None else positive("damping", damping)
     tones = np.asarray(scenario.tones_hz, float)
@@ -230,9 +237,10 @@ def simulate_open_loop(scenario, n=20000, settle=2000, amplitude=1.0):
     half-cycle), which a steady-state tone model (11) does not contain; the least-squares
     line of the PES is removed before the band-pass filter.  Returns a :class:`Run`.
     """
-    n = int(positive("n", n))
-    settle = int(in_range("settle", settle, 0, n - 3))
-    ext = estimator.excitation(scenario.tones_hz, scenario.Ts, n, amplitude)
+    n = count("n", n, 4)
+    settle = count("settle", settle, 0, n - 3)
+    _scenario(scenario)
+    ext = estimator.excitation(scenario.tones_hz, scenario.Ts, n, positive("amplitude", amplitude))
     pes = -lti.simulate(hdd.plant(scenario.modes, Ts=scenario.Ts), ext) * PES_COUNTS_PER_UNIT
     k = np.arange(n)
     pes = pes - np.polyval(np.polyfit(k, pes, 1), k)

@@ -10,7 +10,7 @@ is refined by a parabola (:func:`parabolic_peak`).
 import numpy as np
 
 from . import hdd
-from ._checks import below_nyquist, finite_array, positive
+from ._checks import below_nyquist, complex_array, count, finite_array, instance, positive
 
 
 def tone_responses(record, tones_hz, Ts, amplitude=1.0):
@@ -32,9 +32,13 @@ def tone_responses(record, tones_hz, Ts, amplitude=1.0):
     A = np.hstack([np.cos(np.outer(k, w)), -np.sin(np.outer(k, w))])
     # normal equations: 2 x tones unknowns against a long record, well conditioned for
     # distinct tones, and 15x faster than lstsq's QR of the tall matrix
-    coef = np.linalg.solve(A.T @ A, A.T @ np.asarray(record, float))
+    try:
+        coef = np.linalg.solve(A.T @ A, A.T @ np.asarray(record, float))
+    except np.linalg.LinAlgError:
+        raise ValueError(f"tones_hz must be distinct tones (got {tones_hz!r:.60}): the "
+                         "least-squares fit is singular") from None
     n = w.size
-    return (coef[:n] + 1j * coef[n:]) / amplitude
+    return (coef[:n] + 1j * coef[n:]) / positive("amplitude", amplitude)
 
 
 def open_loop_from_closed(T_tones, C_tones):
@@ -43,8 +47,8 @@ def open_loop_from_closed(T_tones, C_tones):
     Solving for P gives P = -T / (1 + C T); C is the drive's own controller, known to
     its firmware.  Used to remove the closed-loop bias of lambda* (Part III study).
     """
-    T_tones = np.asarray(T_tones, complex)
-    C_tones = np.asarray(C_tones, complex)
+    T_tones = complex_array("T_tones", T_tones)
+    C_tones = complex_array("C_tones", C_tones)
     if T_tones.shape != C_tones.shape:
         raise ValueError(f"T_tones and C_tones must have one shape, got {T_tones.shape} and {C_tones.shape}")
     return -T_tones / (1 + C_tones * T_tones)
@@ -64,8 +68,8 @@ def parabolic_peak(grid, y):
     refined, and there the position is that grid point and ``interior`` is False.
     """
     grid = finite_array("grid", grid, ndim=1)
-    y = np.asarray(y, float)
-    if y.shape[-1] != grid.size or grid.size < 3:
+    y = finite_array("y", y)
+    if y.ndim == 0 or y.shape[-1] != grid.size or grid.size < 3:
         raise ValueError(f"y must have {grid.size} (>= 3) samples along its last axis, got {y.shape}")
     top = np.argmax(y, axis=-1)
     interior = (top > 0) & (top < grid.size - 1)
@@ -87,6 +91,8 @@ def corrected_estimate_hz(run, scenario, amplitude=1.0):
     Needs the tone grid to straddle the peak; returns the peak frequency in Hz.
     """
     from . import experiment
+    instance("run", run, experiment.Run)
+    instance("scenario", scenario, experiment.Scenario)
     pes = run.pes[run.settle:] / experiment.PES_COUNTS_PER_UNIT
     loop = hdd.paper_loop(scenario.modes, Ts=scenario.Ts)
     return corrected_from_pes(loop, pes, scenario.tones_hz, amplitude, start=run.settle)
@@ -102,8 +108,10 @@ def corrected_from_pes(loop, pes, tones_hz, amplitude=1.0, start=0, with_interio
     peak.  Units of ``pes`` are the plant's output units.  With ``with_interior`` the
     result is (frequency, interior), interior False for a peak on the grid's edge.
     """
+    from .loop import Loop
     tones = finite_array("tones_hz", tones_hz, ndim=1)
-    Ts = loop.Ts
+    Ts = instance("loop", loop, Loop).Ts
+    start = count("start", start)
     T = tone_responses(pes, tones, Ts, amplitude) * np.exp(-2j * np.pi * tones * Ts * start)
     CN = loop.response(tones, "controller") * loop.response(tones, "notches")
     mode = np.abs(open_loop_from_closed(T, CN)) * (2 * np.pi * tones) ** 2
