@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from .._checks import finite_array, positive
+from .._checks import finite_array, finite_complex, positive
 from .models import _omega_T, two_tap
 
 
@@ -12,6 +12,7 @@ def mean_matrix(P, f_hz, Ts, mu, V):
     Entries 1 - mu V^2/2 {c0 + c1 cos wT}, -mu V^2/2 {c0 cos wT + c1 cos 2wT},
     -mu V^2/2 {c0 cos wT + c1}, with (c0, c1) of P (11)-(12) and V the amplitude of v^.
     """
+    P = finite_complex("P", P)
     mu, V = positive("mu", mu), positive("V", V)
     c0, c1 = two_tap(P, f_hz, Ts)
     wT = _omega_T(f_hz, Ts)
@@ -23,6 +24,7 @@ def mean_matrix(P, f_hz, Ts, mu, V):
 
 def mean_spectral_radius(P, f_hz, Ts, mu, V):
     """Largest abs(eigenvalue) of the averaged system (14): < 1 means mean convergence."""
+    P = finite_complex("P", P)
     return float(np.max(np.abs(np.linalg.eigvals(mean_matrix(P, f_hz, Ts, mu, V)))))
 
 
@@ -33,6 +35,7 @@ def characteristic_coefficients(P, f_hz, Ts, mu, V, printed=False):
     c0 + c1 cos wT = X and c0^2 + 2 c0 c1 cos wT + c1^2 = abs(P)^2.  The printed (15) lacks
     the factor sin^2(wT) in a2 (``printed=True`` returns that form); (16)-(17) have it.
     """
+    P = finite_complex("P", P)
     mu, V = positive("mu", mu), positive("V", V)
     wT = _omega_T(f_hz, Ts)
     X = float(np.real(P))
@@ -46,12 +49,14 @@ def mean_condition_exact(P, f_hz, Ts, mu, V):
     A(-1) > 0 is (16); abs(a2) < 1 gives 0 < mu V^2 X and mu V^2 sin^2(wT)abs(P)^2 / 4 < X.  The
     paper keeps only mu V^2 X / 2 < 1 (18); this function keeps every term.
     """
+    P = finite_complex("P", P)
     a1, a2 = characteristic_coefficients(P, f_hz, Ts, mu, V)
     return bool(1 + a1 + a2 > 0 and 1 - a1 + a2 > 0 and abs(a2) < 1)
 
 
 def mu_limit_mean_exact(P, f_hz, Ts, V):
     """Largest mu for which the averaged system (14) is stable (from (16)-(17)), or 0."""
+    P = finite_complex("P", P)
     V = positive("V", V)
     X = float(np.real(P))
     if X <= 0:
@@ -69,6 +74,7 @@ def mean_condition(P, mu, V):
 
     These drop a term of (17); see :func:`mean_condition_exact` for the full conditions.
     """
+    P = finite_complex("P", P)
     mu, V = positive("mu", mu), positive("V", V)
     X = np.real(P)
     return bool(X > 0 and 0 < mu < 2 / (X * V * V))
@@ -76,6 +82,7 @@ def mean_condition(P, mu, V):
 
 def mu_max_mean(P, V):
     """Upper step-size limit of (20), 2/(X V^2) (inf-free: raises if X <= 0)."""
+    P = finite_complex("P", P)
     V = positive("V", V)
     X = float(np.real(P))
     if X <= 0:
@@ -85,16 +92,19 @@ def mu_max_mean(P, V):
 
 def absolute_phase_condition(P, f_hz, Ts):
     """The paper's absolute-convergence phase condition (26): -wT < angle P < wT."""
+    P = finite_complex("P", P)
     return bool(abs(np.angle(P)) < _omega_T(f_hz, Ts))
 
 
 def mu_max_absolute(P, V):
     """Upper step-size limit of (27), 1/(2 X V^2)."""
+    P = finite_complex("P", P)
     return mu_max_mean(P, V) / 4
 
 
 def mu_max_normalised(P):
     """Upper step-size limit (29) of the normalised algorithm (28), 1/X."""
+    P = finite_complex("P", P)
     X = float(np.real(P))
     if X <= 0:
         raise ValueError(f"Re P must be > 0 for (29) to give a limit, got {X:g}")

@@ -2,6 +2,7 @@
 
 import numpy as np
 
+from .._checks import complex_array, count, finite_array, in_range
 from ..lti import filter_response
 from .models import _omega_T
 
@@ -9,9 +10,11 @@ from .models import _omega_T
 def fit_fir(f_hz, H, order, Ts):
     """Least-squares FIR h_0..h_order with sum h_m e^{-j m w T} ~ H(f) (complex LS)."""
     wT = _omega_T(f_hz, Ts)
-    order = int(order)
-    if order < 0:
-        raise ValueError(f"order must be >= 0, got {order}")
+    H = complex_array("H", H)
+    try:
+        order = count("order", order)
+    except ValueError:
+        raise ValueError(f"order must be >= 0 (an integer), got {order!r}") from None
     if np.shape(H) != np.shape(wT):
         raise ValueError(f"H must have the shape of f_hz {np.shape(wT)}, got {np.shape(H)}")
     E = np.exp(-1j * np.outer(wT, np.arange(order + 1)))
@@ -28,15 +31,17 @@ def fit_iir(f_hz, H, nb, na, Ts, iterations=10):
     McBride style).  Returns (b, a) in powers of z^-1.
     """
     wT = _omega_T(f_hz, Ts)
-    H = np.asarray(H, complex)
-    if int(nb) < 0 or int(na) < 0:
-        raise ValueError(f"nb and na must be integers >= 0, got nb={nb!r}, na={na!r}")
+    H = complex_array("H", H)
+    try:
+        nb, na = count("nb", nb), count("na", na)
+    except ValueError:
+        raise ValueError(f"nb and na must be integers >= 0, got nb={nb!r}, na={na!r}") from None
     if H.shape != np.shape(wT):
         raise ValueError(f"H must have the shape of f_hz {np.shape(wT)}, got {H.shape}")
     Eb = np.exp(-1j * np.outer(wT, np.arange(nb + 1)))
     Ea = np.exp(-1j * np.outer(wT, np.arange(1, na + 1)))
     weight = np.ones_like(wT)
-    for _ in range(int(iterations)):
+    for _ in range(count("iterations", iterations, 1)):
         M = np.hstack([Eb, -H[:, None] * Ea]) * weight[:, None]
         rhs = H * weight
         sol, *_ = np.linalg.lstsq(np.vstack([M.real, M.imag]),
@@ -48,7 +53,7 @@ def fit_iir(f_hz, H, nb, na, Ts, iterations=10):
 
 def relative_rms(H, reference):
     """RMS of H - reference relative to the RMS of reference (complex responses)."""
-    H, reference = np.asarray(H, complex), np.asarray(reference, complex)
+    H, reference = complex_array("H", H), complex_array("reference", reference)
     if H.shape != reference.shape:
         raise ValueError(f"H must have the shape of reference {reference.shape}, got {H.shape}")
     return float(np.sqrt(np.mean(np.abs(H - reference) ** 2) / np.mean(np.abs(reference) ** 2)))
@@ -62,8 +67,10 @@ def fit_candidates(f_hz, H, Ts, f_lo_hz=8.0, fir_orders=range(11), iir_orders=(1
     points, and the largest pole magnitude (0 for an FIR), from which section 4.2's
     compensator is chosen.
     """
-    f, H = np.asarray(f_hz, float), np.asarray(H, complex)
-    sel = f >= f_lo_hz
+    f, H = finite_array("f_hz", f_hz, ndim=1), complex_array("H", H, ndim=1)
+    if H.shape != f.shape:
+        raise ValueError(f"H must have the shape of f_hz {f.shape}, got {H.shape}")
+    sel = f >= in_range("f_lo_hz", f_lo_hz, 0.0, np.inf)
     if sel.sum() < 3:
         raise ValueError(f"f_lo_hz must leave at least 3 points above it, got {f_lo_hz!r}")
     fits = {("FIR", m): (fit_fir(f[sel], H[sel], m, Ts), np.array([1.0])) for m in fir_orders}

@@ -6,7 +6,7 @@ from fractions import Fraction
 import numpy as np
 from numba import njit
 
-from .._checks import finite_array, positive, positive_array
+from .._checks import finite_array, finite_complex, positive, positive_array
 from ..lti import response_hz, shared_dt, ss_arrays
 from .models import _omega_T, two_tap
 from .simulation import _check_timing
@@ -176,6 +176,7 @@ def exact_mu_limit(Gu, Gu_hat, f_hz, *, normalised=False, update_first=False, lo
 def _model13_radius(P, f_hz, Ts, mu, V, normalised, phase):
     """Per-sample radius of the paper's per-sample matrices (13) over one tone period:
     R(k) = I - g(k) x(k) {c0 x(k) + c1 x(k-1)}^T, g = mu or mu / x^T x (28)."""
+    P = finite_complex("P", P)
     c0, c1 = two_tap(P, f_hz, Ts)
     period = _tone_period(f_hz, Ts)
     v = V * np.cos(_omega_T(f_hz, Ts) * np.arange(-2, period) + float(phase))
@@ -196,6 +197,7 @@ def eq9_floquet_radius(P, f_hz, Ts, mu, V=1.0, phase=_FLOQUET_PHASE):
     held (the step from (8) to (9)), so unlike :func:`floquet_radius` the plant has no
     memory; unlike the averaged (14) the variation within a period is kept.
     """
+    P = finite_complex("P", P)
     return _model13_radius(P, f_hz, Ts, positive("mu", mu), positive("V", V), False, phase)
 
 
@@ -207,11 +209,13 @@ def eq28_floquet_radius(P, f_hz, Ts, mu, phase=_FLOQUET_PHASE):
     1 and q2(k) = 1 - mu (c0 + c1 alpha) of (22)-(23); the product over a period
     decides whether the model (13) itself converges.  The tone's amplitude cancels.
     """
+    P = finite_complex("P", P)
     return _model13_radius(P, f_hz, Ts, positive("mu", mu), 1.0, True, phase)
 
 
 def eq9_mu_limit(P, f_hz, Ts, V=1.0, lo=1e-5, hi=1e3, points_per_decade=50, iterations=50):
     """First mu with :func:`eq9_floquet_radius` at 1 (scanned as :func:`exact_mu_limit`):
     the step-size limit of (9)-(10) without averaging."""
+    P = finite_complex("P", P)
     return _first_unstable(lambda mu: eq9_floquet_radius(P, f_hz, Ts, mu, V) >= 1.0,
                            lo, hi, points_per_decade, iterations)

@@ -9,7 +9,8 @@ import control
 from scipy import signal
 
 from .. import paper
-from .._checks import below_nyquist, finite, finite_array, positive
+from .._checks import (below_nyquist, complex_array, finite, finite_array, finite_complex,
+                       positive, system)
 from ..lti import response_hz, shared_dt, zoh
 
 
@@ -41,7 +42,7 @@ def filter_model(zeta, fn_hz, Ts=1.0 / paper.FX_SAMPLING_HZ):
 
 def _omega_T(f_hz, Ts):
     Ts = positive("Ts", Ts)
-    f = np.asarray(f_hz, float)
+    f = finite_array("f_hz", f_hz)
     for x in np.atleast_1d(f):
         below_nyquist("f_hz", x, Ts)
     return 2 * np.pi * f * Ts
@@ -53,7 +54,7 @@ def two_tap(H, f_hz, Ts):
     c0 = Re H + Im H / tan(wT), c1 = -Im H / sin(wT).
     """
     wT = _omega_T(f_hz, Ts)
-    H = np.asarray(H, complex)
+    H = complex_array("H", H)
     return H.real + H.imag / np.tan(wT), -H.imag / np.sin(wT)
 
 
@@ -67,6 +68,7 @@ def ideal_compensator(Gu, Gd, f_hz):
 
 def ratio(Gu, Gu_hat, f_hz):
     """P = Gu/G^u at f_hz (8), complex."""
+    shared_dt(Gu=Gu, Gu_hat=Gu_hat)
     return response_hz(Gu, f_hz) / response_hz(Gu_hat, f_hz)
 
 
@@ -90,9 +92,7 @@ def model_for_ratio(Gu, P, f_hz):
     Lets a study place P anywhere in the complex plane without designing a plant model;
     only the value at the excitation frequency matters for a pure tone.
     """
-    P = complex(P)
-    if not np.isfinite(P) or P == 0:
-        raise ValueError(f"P must be a finite nonzero complex number, got {P!r}")
+    P = finite_complex("P", P, nonzero=True)
     return two_tap(response_hz(Gu, f_hz) / P, f_hz, shared_dt(Gu=Gu))
 
 
@@ -104,6 +104,7 @@ def ratio_model(Gu, P, f_hz):
 
 def tf_coefficients(sys):
     """(b, a) of a discrete SISO system in powers of z^-1 (a[0] = 1, b padded to len(a))."""
+    system("sys", sys)
     tf = control.tf(control.ss(sys))
     num = np.asarray(tf.num[0][0], float)
     den = np.asarray(tf.den[0][0], float)
@@ -119,6 +120,7 @@ def ideal_filter(Gu, Gd):
     its ZOH zero is at -0.78); the non-minimum-phase zero of Gd becomes a zero of the
     compensator, which is harmless.
     """
+    shared_dt(Gu=Gu, Gd=Gd)
     b_u, a_u = tf_coefficients(Gu)
     b_d, a_d = tf_coefficients(Gd)
     num = -np.convolve(b_d, a_u)
@@ -134,12 +136,14 @@ def ideal_filter(Gu, Gd):
 
 def disturbance_output(Gd, d):
     """Gd d along the last axis (LTI, independent of the adaptation), from zero state."""
+    system("Gd", Gd)
     b, a = tf_coefficients(Gd)
     return signal.lfilter(b, a, np.atleast_2d(finite_array("d", d, ndim=(1, 2))), axis=-1)
 
 
 def filtered_reference(Gu_hat, d):
     """v^ = G^u d (Fig. 1), along the last axis, from zero state."""
+    system("Gu_hat", Gu_hat)
     b, a = tf_coefficients(Gu_hat)
     out = signal.lfilter(b, a, np.atleast_2d(finite_array("d", d, ndim=(1, 2))), axis=-1)
     return out[0] if np.ndim(d) == 1 else out

@@ -2,14 +2,15 @@
 
 import numpy as np
 
-from .._checks import below_nyquist, positive
+from .._checks import below_nyquist, count, finite, positive
 from .models import _omega_T
 
 
 def tone(f_hz, Ts, n, phase=0.0, amplitude=1.0):
     """Harmonic disturbance d(k) = amplitude cos(2 pi f k Ts + phase)."""
     _omega_T(f_hz, Ts)
-    return amplitude * np.cos(2 * np.pi * f_hz * Ts * np.arange(int(n)) + phase)
+    n, phase, amplitude = count("n", n, 1), finite("phase", phase), positive("amplitude", amplitude)
+    return amplitude * np.cos(2 * np.pi * f_hz * Ts * np.arange(n) + phase)
 
 
 def chirp(f0_hz, f1_hz, duration_s, Ts):
