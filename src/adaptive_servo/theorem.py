@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._checks import finite, finite_array, in_range, positive, positive_array
+from ._checks import below_nyquist, count, finite, finite_array, in_range, positive, positive_array
 from .estimator import fir_output, lambda_star as optimum_lambda
 
 
@@ -25,9 +25,7 @@ def q(x, lam_star):
 def excitation_level(x, h):
     """delta(h) = min_k sum_{i=k+1}^{k+h} x_i^2, eq. (36), over the record."""
     x = finite_array("x", x, ndim=1)
-    h = int(h)
-    if not 1 <= h <= x.size:
-        raise ValueError(f"h must be an integer in [1, {x.size}], got {h!r}")
+    h = count("h", h, 1, x.size)
     c = np.concatenate([[0.0], np.cumsum(x * x)])
     return float(np.min(c[h:] - c[:-h]))
 
@@ -48,8 +46,8 @@ def measure(x, h, lam_star=None):
     x = finite_array("x", x, ndim=1)
     if lam_star is None:
         lam_star = optimum_lambda(x)
-    qk = q(x, lam_star)
-    return Assumptions(gamma=float(np.max(x * x)), h=int(h), delta=excitation_level(x, h),
+    qk, delta = q(x, lam_star), excitation_level(x, h)
+    return Assumptions(gamma=float(np.max(x * x)), h=int(h), delta=delta,
                        M=float(np.max(np.abs(qk))), lam_star=float(lam_star))
 
 
@@ -108,7 +106,7 @@ def m_bound(x, lam_star):
 
 def y_star_bound(amplitudes, tones_hz, f_r_hz, Ts):
     """Right side of (46): sum_i 2 abs(a_i) abs(cos(w_i Ts) - cos(w_r Ts))."""
-    lam_r = np.cos(2 * np.pi * finite("f_r_hz", f_r_hz) * positive("Ts", Ts))
+    lam_r = np.cos(2 * np.pi * below_nyquist("f_r_hz", f_r_hz, positive("Ts", Ts)) * Ts)
     return y_star_bound_exact(amplitudes, tones_hz, lam_r, Ts)
 
 
@@ -233,7 +231,10 @@ def ultimate_error(x, mu, lam_star=None, lam0=0.0, every=1):
     rows = np.atleast_2d(x)
     if lam_star is None:
         lam_star = [optimum_lambda(r) for r in rows]
-    lam_star = np.broadcast_to(np.asarray(lam_star, float), rows.shape[:1])
+    lam_star = finite_array("lam_star", lam_star, ndim=(0, 1))
+    if np.any(np.abs(lam_star) > 1) or lam_star.size not in (1, rows.shape[0]):
+        raise ValueError(f"lam_star must lie in [-1, 1], one per row of x, got {lam_star!r:.60}")
+    lam_star = np.broadcast_to(lam_star, rows.shape[:1])
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", StepSizeWarning)
         with np.errstate(over="ignore", invalid="ignore"):
@@ -251,6 +252,8 @@ def excursion_threshold(x, mus, lam_star=None, limit=1.0):
     if mus.ndim != 1 or np.any(np.diff(mus) <= 0):
         raise ValueError(f"mus must be a strictly increasing 1-D grid, got {mus!r}")
     limit = positive("limit", limit)
+    if lam_star is not None:
+        lam_star = in_range("lam_star", lam_star, -1.0, 1.0)
     for mu in mus:
         if ultimate_error(x, mu, lam_star) > limit:
             return float(mu)

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import signal
 
-from .._checks import StepSizeWarning, finite_array
+from .._checks import StepSizeWarning, count, finite_array, positive
 from ..lti import response_hz, shared_dt
 from .floquet import _floquet_rho, _floquet_tone
 from .models import ideal_compensator, model_for_ratio, ratio_model
@@ -51,8 +51,8 @@ def convergence_map(Gu, Gd, f_hz, phases_deg, mu_v2, *, magnitude=1.0, seeds=8,
     mus = finite_array("mu_v2", mu_v2, ndim=1)
     if np.any(mus <= 0):
         raise ValueError("mu_v2 must contain only step sizes > 0")
-    if int(seeds) < 1:
-        raise ValueError(f"seeds must be an integer >= 1, got {seeds!r}")
+    seeds, n = count("seeds", seeds, 1), count("n", n, 1)
+    start, magnitude = count("start", start, 0, n - 1), positive("magnitude", magnitude)
     Ts = shared_dt(Gu=Gu, Gd=Gd)
     rng = np.random.default_rng(0)
     W = np.array(ideal_compensator(Gu, Gd, f_hz))

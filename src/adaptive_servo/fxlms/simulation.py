@@ -11,8 +11,8 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from .._checks import StepSizeWarning, finite_array, in_range, positive, positive_array
-from ..lti import ss_arrays
+from .._checks import StepSizeWarning, count, finite_array, in_range, positive, positive_array
+from ..lti import shared_dt, ss_arrays
 from .models import disturbance_output
 
 
@@ -194,12 +194,9 @@ def simulate(Gu, Gd, d, v, mu, *, w_init=(0.0, 0.0), w_true=(0.0, 0.0), start=0,
     mu_arr = np.broadcast_to(positive_array("mu", mu), (batch,)).copy()
     if update_sign not in (-1, 1):
         raise ValueError(f"update_sign must be -1 or +1, got {update_sign!r}")
+    shared_dt(Gu=Gu, Gd=Gd)
     _check_timing(Gu, update_first)
-    every = int(every)
-    if every < 1:
-        raise ValueError(f"every must be an integer >= 1, got {every!r}")
-    if not np.isclose(float(Gu.dt), float(Gd.dt)):
-        raise ValueError(f"Gu and Gd must share one sampling period, got {Gu.dt} and {Gd.dt}")
+    every, start = count("every", every, 1), count("start", start, 0, max(n - 1, 0))
     # (21): with a perfect model (P = 1) the mean converges only for mu V^2 < 2, and the
     # normalised update (28) only for mu < 2 (29 with X = 1, doubled); beyond, no bound holds.
     V2 = np.max(v2 * v2, axis=1)[sig]
@@ -218,8 +215,7 @@ def simulate(Gu, Gd, d, v, mu, *, w_init=(0.0, 0.0), w_true=(0.0, 0.0), start=0,
                              f"got {noise.shape}")
         yd = yd[sig] + np.atleast_2d(noise)       # noise is per run: one yd row each
         ysig = np.arange(batch)
-    w0 = np.ascontiguousarray(np.broadcast_to(np.asarray(w_init, float), (batch, 2)))
-    wt = np.ascontiguousarray(np.broadcast_to(np.asarray(w_true, float), (batch, 2)))
+    w0, wt = (_taps(name, w, batch) for name, w in (("w_init", w_init), ("w_true", w_true)))
     Au, Bu, Cu, Du = ss_arrays(Gu)
     n_out = n // every if keep else 0
     out_w = np.empty((batch, n_out, 2))
@@ -228,7 +224,7 @@ def simulate(Gu, Gd, d, v, mu, *, w_init=(0.0, 0.0), w_true=(0.0, 0.0), start=0,
     with np.errstate(over="ignore", invalid="ignore"):
         _fxlms_kernel(Au, Bu, Cu, Du, np.ascontiguousarray(d2), np.ascontiguousarray(v2),
                       np.ascontiguousarray(yd), sig.astype(np.int64), ysig.astype(np.int64),
-                      mu_arr, w0, wt, int(start), float(update_sign), bool(normalised),
+                      mu_arr, w0, wt, start, float(update_sign), bool(normalised),
                       bool(update_first), every, out_w, out_y, stats)
     pick = (lambda a: a[0]) if single else (lambda a: a)
     return Run(w=pick(out_w), y=pick(out_y), final_error=pick(stats[:, 0]),
@@ -238,6 +234,8 @@ def simulate(Gu, Gd, d, v, mu, *, w_init=(0.0, 0.0), w_true=(0.0, 0.0), start=0,
 def convergence_time_s(eps_norm, Ts, level=0.02):
     """Time [s] after which abs(eps) stays at or below ``level`` times its first value."""
     eps_norm = finite_array("eps_norm", eps_norm, ndim=1)
+    if eps_norm.size == 0:
+        raise ValueError("eps_norm must hold at least one sample")
     level = in_range("level", level, 0.0, 1.0, low_open=True, high_open=True)
     above = np.nonzero(eps_norm > level * eps_norm[0])[0]
     return (above[-1] + 1) * positive("Ts", Ts) if above.size else 0.0
@@ -247,9 +245,17 @@ def growth_steps(eps_norm, tol=1e-3, floor=1e-6):
     """Number of samples at which abs(eps) grew by more than ``tol`` (relative), counting
     only while abs(eps) is above ``floor`` (below it, rounding noise)."""
     eps_norm = finite_array("eps_norm", eps_norm, ndim=1)
-    tol = in_range("tol", tol, 0.0, np.inf)
+    tol, floor = in_range("tol", tol, 0.0, np.inf), in_range("floor", floor, 0.0, np.inf)
     rel = np.diff(eps_norm) / eps_norm[:-1]
     return int(np.sum((rel > tol) & (eps_norm[:-1] > floor)))
+
+
+def _taps(name, w, batch):
+    """Two taps per run, (2,) or (batch, 2), as a contiguous (batch, 2) array."""
+    w = finite_array(name, w, ndim=(1, 2))
+    if w.shape not in ((2,), (batch, 2)):
+        raise ValueError(f"{name} must have shape (2,) or ({batch}, 2), got {w.shape}")
+    return np.ascontiguousarray(np.broadcast_to(w, (batch, 2)))
 
 
 CONVERGES_MONOTONICALLY, CONVERGES_WITH_GROWTH, UNDECIDED, DIVERGES = 0, 1, 2, 3
@@ -263,7 +269,11 @@ def classify(final_error, max_growth, growth_tol=1e-3, converged=0.1):
     ``growth_tol`` (relative).  Diverged: final abs(eps) > 1 or not finite.  Otherwise
     undecided (too slow to tell within the record).
     """
-    final, growth = np.asarray(final_error, float), np.asarray(max_growth, float)
+    # a diverged run's final error is inf or NaN: only the type is checked
+    final = finite_array("final_error", final_error, check_finite=False)
+    growth = finite_array("max_growth", max_growth, check_finite=False)
+    growth_tol = in_range("growth_tol", growth_tol, 0.0, np.inf)
+    converged = positive("converged", converged)
     if final.shape != growth.shape:
         raise ValueError(f"final_error and max_growth must have one shape, got {final.shape} "
                          f"and {growth.shape}")
