@@ -133,9 +133,9 @@ CASES = [
     (fleet.draw, (10,), {"spread": 0.7}, ValueError, "spread must lie in"),
     (fleet.draw, (10,), {"damping": (0.05, 0.01)}, ValueError, "damping must be \\(low, high\\)"),
     (fleet.tone_estimates, (fleet.draw(2).plants(), hdd.controller(), [NAN], experiment.MODE1.bpf), {}, ValueError, "tones_hz must contain only finite"),
-    (fleet.with_notches, (hdd.controller(), [], 0), {}, ValueError, "n must lie in"),
-    (fleet.fixed_notches, (0, 7400.0, 0.3), {}, ValueError, "n must lie in"),
-    (fleet.evaluate, (fleet.draw(2).plants(), hdd.controller(), {}, [100.0]), {"chunk": 0}, ValueError, "chunk must lie in"),
+    (fleet.with_notches, (hdd.controller(), [], 0), {}, ValueError, "n must be an integer in"),
+    (fleet.fixed_notches, (0, 7400.0, 0.3), {}, ValueError, "n must be an integer in"),
+    (fleet.evaluate, (fleet.draw(2).plants(), hdd.controller(), {}, [100.0, 200.0]), {"chunk": 0}, ValueError, "chunk must be an integer in"),
     (fleet.margin_loss, (fleet.LoopMetrics(ONE, ONE, ONE, np.ones((1, 2)), np.ones(1, bool)),), {"pm_min_deg": 95.0}, ValueError, "pm_min_deg must lie in"),
     # fxlms
     (fxlms.second_order, (0.7, 0.0), {}, ValueError, "fn_hz must be > 0"),

@@ -15,7 +15,8 @@ import numpy as np
 import scipy.linalg
 
 from . import correction, hdd, notch, paper, population
-from ._checks import finite, finite_array, in_range, positive
+from ._checks import (complex_array, count, filter_pair, finite, finite_array, in_range, instance,
+                      positive)
 from ._fleet_kernels import loop_rows
 from .lti import filter_response, response_hz
 
@@ -127,7 +128,7 @@ def with_notches(controller, notches, n, Ts=None):
     sampling period the controller must have."""
     if Ts is not None:
         population._check_controller(controller, Ts)
-    n = int(in_range("n", n, 1, 10**7))
+    n = count("n", n, 1, 10**7)
     for b, a in notches:
         controller = population.series_with_filters(controller, b, a, n)
     return controller
@@ -165,7 +166,7 @@ def loop_metrics(L, f_hz):
     """Crossover [Hz], phase margin [deg] and gain margin above crossover [dB] of each row
     of sampled loop gains L (drives, len(f_hz)), by interpolation on the grid."""
     f = finite_array("f_hz", f_hz, ndim=1)
-    L = np.asarray(L, complex)
+    L = complex_array("L", L)
     if L.ndim != 2 or L.shape[1] != f.size:
         raise ValueError(f"L must have shape (drives, {f.size}), got {L.shape}")
     mag = np.log(np.abs(L))
@@ -221,7 +222,7 @@ class Fleet:
 
     def subset(self, n):
         """The first ``n`` drives (the draws are independent, so this is a smaller fleet)."""
-        n = int(in_range("n", n, 1, len(self)))
+        n = count("n", n, 1, len(self))
         return Fleet(*(getattr(self, k)[:n] for k in ("f1_hz", "f2_hz", "xi1", "xi2", "temp_c")))
 
     @property
@@ -247,7 +248,7 @@ def draw(n, seed=0, spread=0.1, temp_range_c=(0.0, 60.0), temp_coeff=-0.001,
     ``numpy.random.default_rng(seed)``, so a fleet drawn with other spreads or dampings
     keeps the same random numbers.
     """
-    n = int(in_range("n", n, 1, 10**7))
+    n = count("n", n, 1, 10**7)
     spread = in_range("spread", spread, 0.0, 0.5)
     t_lo, t_hi = (finite(f"temp_range_c[{i}]", t) for i, t in enumerate(temp_range_c))
     d_lo, d_hi = (finite(f"damping[{i}]", d) for i, d in enumerate(damping))
@@ -256,11 +257,14 @@ def draw(n, seed=0, spread=0.1, temp_range_c=(0.0, 60.0), temp_coeff=-0.001,
     if not 0 < d_lo <= d_hi < 1:
         raise ValueError(f"damping must be (low, high) with 0 < low <= high < 1, got {damping!r}")
     temp_coeff = in_range("temp_coeff", temp_coeff, -0.01, 0.01)
-    rng = np.random.default_rng(seed)
+    f_nom = finite_array("nominal_hz", nominal_hz, ndim=1)
+    if f_nom.shape != (2,) or np.any(f_nom <= 0):
+        raise ValueError(f"nominal_hz must be two frequencies > 0, got {nominal_hz!r}")
+    rng = np.random.default_rng(count("seed", seed))
     temp = rng.uniform(t_lo, t_hi, n)
-    drift = 1 + temp_coeff * (temp - ref_temp_c)
-    f1 = nominal_hz[0] * (1 + rng.uniform(-spread, spread, n)) * drift
-    f2 = nominal_hz[1] * (1 + rng.uniform(-spread, spread, n)) * drift
+    drift = 1 + temp_coeff * (temp - finite("ref_temp_c", ref_temp_c))
+    f1 = f_nom[0] * (1 + rng.uniform(-spread, spread, n)) * drift
+    f2 = f_nom[1] * (1 + rng.uniform(-spread, spread, n)) * drift
     xi1 = rng.uniform(d_lo, d_hi, n)
     xi2 = rng.uniform(d_lo, d_hi, n)
     _mode_arrays(f1, f2, xi1, xi2, paper.TS)
@@ -281,8 +285,9 @@ def tone_estimates(plants, controller, tones_hz, bpf):
     Returns (lambda_star, corrected_hz, interior) arrays of shape (drives,).
     """
     from . import estimator
-    population._check_controller(controller, plants.Ts)
+    population._check_controller(controller, instance("plants", plants, population.ModalPlants).Ts)
     tones = finite_array("tones_hz", tones_hz, ndim=1)
+    bpf = filter_pair("bpf", bpf)
     P = population.response(plants, tones)
     C = response_hz(controller, tones)
     amp = np.abs(P / (1 + C * P)) * np.abs(filter_response(*bpf, tones, plants.Ts))
@@ -296,7 +301,7 @@ def tone_estimates(plants, controller, tones_hz, bpf):
 def fixed_notches(n, f_hz, xi, depth_db=paper.NOTCH_DEPTH_DB, Ts=paper.TS):
     """The same notch (9) for ``n`` drives: (b, a) arrays of shape (n, 3)."""
     b, a = notch.design(f_hz, Ts, depth_db, xi)
-    n = int(in_range("n", n, 1, 10**7))
+    n = count("n", n, 1, 10**7)
     return np.broadcast_to(b, (n, 3)), np.broadcast_to(a, (n, 3))
 
 
@@ -315,7 +320,7 @@ class LoopMetrics:
 
     def subset(self, n):
         """The metrics of the first ``n`` drives."""
-        n = int(in_range("n", n, 1, len(self.stable)))
+        n = count("n", n, 1, len(self.stable))
         return LoopMetrics(self.fc_hz[:n], self.pm_deg[:n], self.gm_db[:n],
                            self.peak_db[:n], self.stable[:n])
 
@@ -331,9 +336,12 @@ def evaluate(plants, controller, strategies, f_hz, chunk=1000):
     strategies; stability comes from the eigenvalues of the interconnection
     (:func:`adaptive_servo.population.closed_loop_radius`).  Returns {name: LoopMetrics}.
     """
-    population._check_controller(controller, plants.Ts)
+    population._check_controller(controller, instance("plants", plants, population.ModalPlants).Ts)
     f = finite_array("f_hz", f_hz, ndim=1)
-    chunk = int(in_range("chunk", chunk, 1, 10**6))
+    if f.size < 2:
+        raise ValueError(f"f_hz must hold at least 2 frequencies, got {f.size}")
+    instance("strategies", strategies, dict)
+    chunk = count("chunk", chunk, 1, 10**6)
     n, Ts = len(plants), plants.Ts
     C = response_hz(controller, f)
     modes = plants.mode_hz
@@ -378,6 +386,7 @@ def _stacked(pairs, m, zinv):
 def margin_loss(metrics, gm_min_db=3.0, pm_min_deg=30.0):
     """Drives that lose margin: unstable, or gain margin below ``gm_min_db``, or phase
     margin below ``pm_min_deg`` (boolean array; ``metrics`` is a :class:`LoopMetrics`)."""
-    gm_min_db = finite("gm_min_db", gm_min_db)
+    instance("metrics", metrics, LoopMetrics)
+    gm_min_db = in_range("gm_min_db", gm_min_db, 0.0, np.inf)
     pm_min_deg = in_range("pm_min_deg", pm_min_deg, 0.0, 90.0)
     return ~metrics.stable | (metrics.gm_db < gm_min_db) | (metrics.pm_deg < pm_min_deg)

@@ -17,7 +17,7 @@ import control
 import numpy as np
 
 from ._fleet_kernels import modal_rows
-from ._checks import finite_array, in_range, positive
+from ._checks import finite_array, in_range, instance, positive
 from .lti import sampling_period, ss_arrays
 
 
@@ -158,7 +158,7 @@ def _hold_terms(plants):
 def response(plants, f_hz):
     """P(e^{j w Ts}) of every drive, shape (drives, len(f_hz)), exact for the ZOH with delay."""
     f = finite_array("f_hz", f_hz, ndim=1)
-    Ts, Td = plants.Ts, plants.Td
+    Ts, Td = instance("plants", plants, ModalPlants).Ts, plants.Td
     zinv = np.exp(-2j * np.pi * f * Ts)[None, :]
     lam, g0, g1 = _hold_terms(plants)
     b0 = np.array([(Ts - Td) ** 2 / 2, Ts - Td])
@@ -184,7 +184,7 @@ def state_space(plants):
     is twice the real part), so the arrays are real and eigenvalues cost a real
     eigensolver; otherwise the modal coordinates are complex.
     """
-    n, m = plants.poles.shape
+    n, m = instance("plants", plants, ModalPlants).poles.shape
     Ts, Td = plants.Ts, plants.Td
     lam, g0, g1 = _hold_terms(plants)
     h = m // 2
@@ -232,7 +232,10 @@ def _controller_arrays(controller, n):
         A, B, C, D = ss_arrays(controller)
         return (np.broadcast_to(A, (n,) + A.shape), np.broadcast_to(B, (n,) + B.shape),
                 np.broadcast_to(C, (n,) + C.shape), np.full(n, D))
-    A, B, C, D = (np.asarray(x) for x in controller)
+    try:
+        A, B, C, D = (finite_array("controller", x) for x in controller)
+    except (TypeError, ValueError):
+        A = B = C = D = np.empty(0)                 # reported as a bad shape below
     if A.ndim != 3 or A.shape[0] != n or B.shape != A.shape[:2] or C.shape != A.shape[:2] \
             or np.shape(D) != (n,):
         raise ValueError(f"controller must be a SISO control system or batched (A, B, C, D) for "
@@ -317,5 +320,5 @@ def closed_loop_radius(plants, controller):
     :func:`series_with_filters`.  The interconnection is built from the matrices alone
     (:func:`closed_loop`): A_cl = [[Ap - Bp Dk Cp, Bp Ck], [-Bk Cp, Ak]].
     """
-    _check_controller(controller, plants.Ts)
+    _check_controller(controller, instance("plants", plants, ModalPlants).Ts)
     return spectral_radius(closed_loop(state_space(plants), controller)[0])
