@@ -36,7 +36,7 @@ MAX_LINE = 80          # characters of a code line that fit the code box of the 
 MAX_CELL_LINES = 15    # lines of a code cell in a reading chapter
 
 PENDING_TEACHING = {
-    "beyond_summary", "your_drive",
+    "beyond_summary",
 }
 """Chapters not yet converted to the teaching conventions (issue 15): remove a chapter's
 name when it is converted, and the tests below hold it to them from then on.  (The
