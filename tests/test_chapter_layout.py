@@ -35,9 +35,7 @@ STUDIES = [p for p in CHAPTERS if p.stem.startswith("study_")]
 MAX_LINE = 80          # characters of a code line that fit the code box of the theme
 MAX_CELL_LINES = 15    # lines of a code cell in a reading chapter
 
-PENDING_TEACHING = {
-    "beyond_summary",
-}
+PENDING_TEACHING = set()
 """Chapters not yet converted to the teaching conventions (issue 15): remove a chapter's
 name when it is converted, and the tests below hold it to them from then on.  (The
 chapters converted before this set existed are not in it.)"""
