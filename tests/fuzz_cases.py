@@ -72,39 +72,51 @@ def _bad(kind, base):
         return scalar + [-1.0, -1e-300]
     if kind == "real":
         return scalar
+    if kind == "num":                      # any real number, NaN included
+        return typed
     if kind == "delay":                    # 0 <= Td < Ts
         return scalar + [-1e-9, TS, 1.0]
     if kind in ("lam", "lamc"):
         return scalar + [1.5, -1.0 - 1e-9, 1e300] + ([1.0, -1.0] if kind == "lam" else [])
     if kind == "unit":                     # (0, 1)
         return scalar + [0.0, 1.0, -0.5, 1.5]
+    if kind == "frac":                     # [0, 1]
+        return scalar + [-0.5, 1.5]
     if kind == "count":
         return [NAN, INF, 2.5, -1, "3", None]
     if kind == "cplx":
         return [complex(NAN, 0), complex(0, INF), "1+1j", None, [1.0, 2.0]]
-    if kind in ("arr", "arr2", "carr", "parr"):
-        b = np.asarray(base)
-        out = [None, "1, 2"] + ([np.array([]).reshape((0,) * b.ndim)] if b.ndim else [])
+    if kind == "arrnan":                   # non-finite entries are valid data here
+        return [v for v in _bad("arr", base) if not (isinstance(v, np.ndarray)
+                                                      and v.dtype.kind == "f" and v.shape ==
+                                                      np.shape(base))]
+    if kind in ("arr", "barr", "carr", "parr"):
+        b = np.asarray([1.0, 2.0] if base is None else base)      # an optional array
+        out = [None, "1, 2"]
+        if kind == "parr" and b.ndim:      # an empty grid of frequencies is merely empty
+            out.append(np.array([]).reshape((0,) * b.ndim))
         if b.size:
             for v in (NAN, INF):
                 w = b.astype(complex if kind == "carr" else float).copy()
                 w.flat[0] = v
                 out.append(w)
             out.append(b.astype(str))
-            out.append(b[..., None] * np.ones(2))           # one axis too many
+            if b.ndim and kind != "barr":
+                out.append(b[..., None] * np.ones(2))       # one axis too many
             if kind == "parr":
                 w = b.astype(float).copy()
                 w.flat[0] = -abs(w.flat[0])
                 out.append(w)
         return out
-    if kind == "sys":
+    if kind in ("sys", "sys2", "msys"):    # sys2: at another argument's rate; msys: MIMO too
         cont = control.ss(hdd.actuator())
         out = [1.0, None, "sys", cont]
-        if isinstance(base, (control.StateSpace, control.TransferFunction)) and base.dt:
+        if kind != "msys" and isinstance(base, (control.StateSpace, control.TransferFunction)):
             ss = control.ss(base)
             out.append(control.ss(ss.A, ss.B, np.vstack([ss.C, ss.C]),
                                   np.vstack([ss.D, ss.D]), ss.dt))          # one input, two outputs
-            out.append(control.ss(ss.A, ss.B, ss.C, ss.D, 2 * ss.dt))       # another rate
+            if kind == "sys2":
+                out.append(control.ss(ss.A, ss.B, ss.C, ss.D, 2 * ss.dt))   # another rate
         return out
     if kind == "csys":                     # a continuous system
         return [1.0, None, "sys", obj("L"), control.ss(control.tf([1.0], [1.0, 1.0]), dt=TS)]
@@ -121,7 +133,7 @@ def _bad(kind, base):
 
 def _edges(kind, base):
     """Unusual but valid values: they must work and give finite results."""
-    if kind in ("arr", "arr2", "carr", "parr"):
+    if kind in ("arr", "barr", "carr", "parr"):
         b = np.asarray(base)
         if b.dtype.kind not in "fc" or b.size == 0:
             return []
@@ -135,7 +147,7 @@ def _edges(kind, base):
         return out
     if kind == "lamc":
         return [1.0, -1.0]
-    if kind in ("sys", "csys") and isinstance(base, control.StateSpace):
+    if kind in ("sys", "sys2", "msys", "csys") and isinstance(base, control.StateSpace):
         return [control.tf(base)]
     return []
 
@@ -161,7 +173,7 @@ BPF = experiment.MODE1.bpf
 SPEC = {
     # hdd
     "hdd.actuator": _spec(lambda: {}, dict(modes="pairs", Ka="pos")),
-    "hdd.blended_eq2": _spec(lambda: dict(c=0.5), dict(c="unit", **SAMPLING)),
+    "hdd.blended_eq2": _spec(lambda: dict(c=0.5), dict(c="frac", **SAMPLING)),
     "hdd.closed_loop_stable": _spec(lambda: dict(loop=obj("L")), dict(loop="sys")),
     "hdd.controller": _spec(lambda: {}, dict(estimator_gains="arr", feedback_gains="arr",
                                              estimator_model="choice", **SAMPLING), cost=2),
@@ -180,7 +192,7 @@ SPEC = {
                                          modes="pairs", gain_range="parr",
                                          delay_range="arr", iterations="count"), cost=20),
     "hdd.gain_margin_db": _spec(lambda: dict(loop=obj("L")), dict(loop="sys", f_min_hz="pos"), cost=3),
-    "hdd.is_stable": _spec(lambda: dict(sys=obj("L")), dict(sys="sys")),
+    "hdd.is_stable": _spec(lambda: dict(sys=obj("L")), dict(sys="msys")),
     "hdd.open_loop": _spec(lambda: {}, dict(modes="pairs", notches="filters",
                                             estimator_gains="arr", feedback_gains="arr",
                                             **SAMPLING), cost=4),
@@ -190,7 +202,7 @@ SPEC = {
     "hdd.peak_gain_db": _spec(lambda: dict(loop=obj("L"), f_lo_hz=5000.0, f_hi_hz=9000.0),
                               dict(loop="sys", f_lo_hz="freq", f_hi_hz="freq", n="count")),
     "hdd.perturbed_loop": _spec(lambda: {}, dict(gain="pos", extra_delay="real",
-                                                 modes="pairs", ctrl="sys", notches="filters"), cost=4),
+                                                 modes="pairs", ctrl="sys2", notches="filters"), cost=4),
     "hdd.phase_crossovers_hz": _spec(lambda: dict(loop=obj("L")),
                                      dict(loop="sys", f_min_hz="pos"), cost=3),
     "hdd.phase_margin_deg": _spec(lambda: dict(loop=obj("L")), dict(loop="sys", f_min_hz="pos"), cost=3),
@@ -198,14 +210,14 @@ SPEC = {
     "hdd.printed_eq2": _spec(lambda: {}, dict(SAMPLING)),
     "hdd.regulator_poles": _spec(lambda: {}, dict(feedback_gains="arr", **SAMPLING), cost=2),
     "hdd.rigid_body_with_bias": _spec(lambda: {}, dict(Ka="pos")),
-    "hdd.subresonant_gain": _spec(lambda: dict(f_hz=1000.0), dict(f_hz="freq", modes="pairs")),
+    "hdd.subresonant_gain": _spec(lambda: dict(f_hz=1000.0), dict(f_hz="pos", modes="pairs")),
     # lti
     "lti.filter_response": _spec(lambda: dict(b=[1.0, -1.2, 1.0], a=[1.0, -1.0, 0.5],
                                               f_hz=FREQS, Ts=TS),
                                  dict(b="arr", a="arr", f_hz="arr", Ts="pos")),
     "lti.response_hz": _spec(lambda: dict(sys=obj("L"), f_hz=FREQS), dict(sys="sys", f_hz="arr")),
-    "lti.sampling_period": _spec(lambda: dict(sys=obj("L")), dict(sys="sys")),
-    "lti.shared_dt": _spec(lambda: dict(Gu=obj("GU"), Gd=obj("GD")), dict(Gu="sys", Gd="sys")),
+    "lti.sampling_period": _spec(lambda: dict(sys=obj("L")), dict(sys="msys")),
+    "lti.shared_dt": _spec(lambda: dict(Gu=obj("GU"), Gd=obj("GD")), dict(Gu="sys", Gd="sys2")),
     "lti.simulate": _spec(lambda: dict(sys=obj("L"), u=obj("X")), dict(sys="sys", u="arr")),
     "lti.ss_arrays": _spec(lambda: dict(sys=obj("L")), dict(sys="sys")),
     "lti.zoh": _spec(lambda: dict(sys=obj("act"), Ts=TS), dict(sys="csys", Ts="pos")),
@@ -214,7 +226,7 @@ SPEC = {
                                  dict(f_hz="freq", Ts="pos", depth_db="real", xi="pos",
                                       level_db="real")),
     "notch.continuous": _spec(lambda: dict(f_hz=7400.0, depth_db=-20.0, xi=0.3),
-                              dict(f_hz="freq", depth_db="real", xi="pos")),
+                              dict(f_hz="pos", depth_db="real", xi="pos")),
     "notch.design": _spec(lambda: dict(f_hz=7400.0, Ts=TS, depth_db=-20.0, xi=0.3),
                           dict(f_hz="freq", Ts="pos", depth_db="real", xi="pos")),
     "notch.from_lambda": _spec(lambda: dict(lam=0.4, Ts=TS, depth_db=-20.0, xi=0.3),
@@ -226,7 +238,7 @@ SPEC = {
     "notch.width_hz": _spec(lambda: dict(b=obj("notch")[0], a=obj("notch")[1], Ts=TS),
                             dict(b="arr", a="arr", Ts="pos", level_db="real", n="count")),
     "notch.xi_from_coefficients": _spec(lambda: dict(lam=0.4, beta2=0.5),
-                                        dict(lam="lam", beta2="unit")),
+                                        dict(lam="lam", beta2="lam")),
     "notch.xi_to_cover": _spec(lambda: dict(f_hz=7400.0, Ts=TS, depth_db=-20.0, f_lo_hz=7000.0,
                                             f_hi_hz=7800.0),
                                dict(f_hz="freq", Ts="pos", depth_db="real", f_lo_hz="freq",
@@ -256,13 +268,13 @@ SPEC = {
     "theorem.best_h": _spec(lambda: dict(x=obj("X"), mu=1e-2),
                             dict(x="arr", mu="pos", lam_star="lamc", h_values="skip"), cost=4),
     "theorem.bound": _spec(lambda: dict(mu=1e-3, M=1.0, delta=1.0, h=10),
-                           dict(mu="parr", M="nonneg", delta="pos", h="count")),
+                           dict(mu="parr", M="nonneg", delta="pos", h="pos")),
     "theorem.bound_derivative": _spec(lambda: dict(mu=1e-3, M=1.0, delta=1.0, h=10),
-                                      dict(mu="parr", M="nonneg", delta="pos", h="count")),
+                                      dict(mu="parr", M="nonneg", delta="pos", h="pos")),
     "theorem.bound_infimum": _spec(lambda: dict(x=obj("X")),
                                    dict(x="arr", lam_star="lamc", h_values="skip"), cost=4),
     "theorem.bound_limit": _spec(lambda: dict(M=1.0, delta=1.0, h=10),
-                                 dict(M="nonneg", delta="pos", h="count")),
+                                 dict(M="nonneg", delta="pos", h="pos")),
     "theorem.contraction_exponent": _spec(lambda: dict(x=obj("X"), mu=1e-2),
                                           dict(x="arr", mu="pos")),
     "theorem.error_recursion": _spec(lambda: dict(x=obj("X"), mu=1e-2, e0=0.1, lam_star=0.2),
@@ -372,7 +384,7 @@ SPEC |= {
                                                               **SAMPLING), cost=2),
     "fleet.closed_loop_system": _spec(lambda: dict(F12), dict(K12, notches="filters",
                                                               estimator_model="choice",
-                                                              controller="sys", **SAMPLING),
+                                                              controller="sys2", **SAMPLING),
                                       cost=2),
     "fleet.controller_response": _spec(lambda: dict(f_hz=FREQS),
                                        dict(f_hz="arr", Ts="pos", Td="delay",
@@ -383,7 +395,7 @@ SPEC |= {
                                                 ref_temp_c="real")),
     "fleet.evaluate": _spec(lambda: dict(plants=obj("plants"), controller=obj("ctrl"),
                                          strategies={"none": []}, f_hz=np.linspace(50, 2e4, 64)),
-                            dict(plants="opaque", controller="sys", strategies="opaque",
+                            dict(plants="opaque", controller="sys2", strategies="opaque",
                                  f_hz="arr", chunk="count"), cost=4),
     "fleet.fixed_notches": _spec(lambda: dict(n=2, f_hz=7400.0, xi=0.3),
                                  dict(n="count", f_hz="freq", xi="pos", depth_db="real",
@@ -400,7 +412,7 @@ SPEC |= {
                                                                       **SAMPLING), cost=2),
     "fleet.tone_estimates": _spec(lambda: dict(plants=obj("plants"), controller=obj("ctrl"),
                                                tones_hz=MODE1.tones_hz, bpf=BPF),
-                                  dict(plants="opaque", controller="sys", tones_hz="arr",
+                                  dict(plants="opaque", controller="sys2", tones_hz="arr",
                                        bpf="filters"), cost=2),
     "fleet.with_notches": _spec(lambda: dict(controller=obj("ctrl"), notches=[obj("notch")], n=2),
                                 dict(controller="sys", notches="filters", n="count", Ts="pos")),
@@ -409,7 +421,7 @@ SPEC |= {
                                     dict(plant_arrays="opaque", controller="sys")),
     "population.closed_loop_radius": _spec(lambda: dict(plants=obj("modal"),
                                                         controller=obj("ctrl")),
-                                           dict(plants="opaque", controller="sys")),
+                                           dict(plants="opaque", controller="sys2")),
     "population.from_modal_sum": _spec(lambda: dict(f_hz=[[5000.0]], damping=[[0.02]],
                                                     gain=[[1.0]], rigid_gain=1.0, Ts=1e-4),
                                        dict(f_hz="parr", damping="parr", gain="arr",
@@ -430,7 +442,7 @@ SPEC |= {
     # ieej
     "ieej.benchmark_vcm_controller": _spec(lambda: {}, {}),
     "ieej.continuous_plant": _spec(lambda: {}, dict(case="choice", mode_gains="arr")),
-    "ieej.loop": _spec(lambda: {}, dict(case="choice", controller="sys", notches="filters"), cost=3),
+    "ieej.loop": _spec(lambda: {}, dict(case="choice", controller="sys2", notches="filters"), cost=3),
     "ieej.modes": _spec(lambda: {}, dict(case="choice")),
     "ieej.vcm_controller": _spec(lambda: {}, dict(crossover_hz="freq", lead_ratio="pos",
                                                   integral_fraction="pos", rolloff_hz="freq",
@@ -439,7 +451,7 @@ SPEC |= {
     # report
     "report.Comparison": _spec(lambda: dict(quantity="x", source="s", printed=1.0, ours=1.0,
                                             tol=0.1),
-                               dict(quantity="skip", source="skip", printed="real", ours="real",
+                               dict(quantity="skip", source="skip", printed="real", ours="num",
                                     tol="nonneg", unit="skip", relative="flag", why="skip",
                                     expect="choice")),
     "report.assert_all": _spec(lambda: dict(rows=obj("rows")), dict(rows="opaque",
@@ -463,19 +475,19 @@ SPEC |= {
     "fxlms.chirp": _spec(lambda: dict(f0_hz=1.0, f1_hz=40.0, duration_s=1.0, Ts=T2),
                          dict(f0_hz="freq", f1_hz="freq", duration_s="pos", Ts="pos")),
     "fxlms.classify": _spec(lambda: dict(final_error=[0.01, 2.0], max_growth=[0.0, 0.1]),
-                            dict(final_error="arr", max_growth="arr", growth_tol="nonneg",
+                            dict(final_error="arrnan", max_growth="arrnan", growth_tol="nonneg",
                                  converged="pos")),
     "fxlms.convergence_map": _spec(lambda: dict(Gu=obj("GU"), Gd=obj("GD"), f_hz=48.0,
                                                 phases_deg=[0.0], mu_v2=[0.1], seeds=1, n=300,
                                                 start=50),
-                                   dict(Gu="sys", Gd="sys", f_hz="freq", phases_deg="arr",
+                                   dict(Gu="sys", Gd="sys2", f_hz="freq", phases_deg="arr",
                                         mu_v2="parr", magnitude="pos", seeds="count",
                                         n="count", start="count", normalised="flag",
                                         update_first="flag"), cost=4),
     "fxlms.convergence_time_s": _spec(lambda: dict(eps_norm=obj("eps"), Ts=T2),
                                       dict(eps_norm="arr", Ts="pos", level="unit")),
     "fxlms.disturbance_output": _spec(lambda: dict(Gd=obj("GD"), d=obj("D")),
-                                      dict(Gd="sys", d="arr")),
+                                      dict(Gd="sys", d="barr")),
     "fxlms.eq28_floquet_radius": _spec(lambda: dict(P=0.9, f_hz=48.0, Ts=T2, mu=0.1),
                                        dict(FXK, mu="pos", phase="real")),
     "fxlms.eq9_floquet_radius": _spec(lambda: dict(FX, mu=0.1),
@@ -485,13 +497,13 @@ SPEC |= {
                                      iterations="count"), cost=4),
     "fxlms.exact_mu_limit": _spec(lambda: dict(Gu=obj("GU"), Gu_hat=obj("GB"), f_hz=48.0,
                                                points_per_decade=5, iterations=10),
-                                  dict(Gu="sys", Gu_hat="sys", f_hz="freq", normalised="flag",
+                                  dict(Gu="sys", Gu_hat="sys2", f_hz="freq", normalised="flag",
                                        update_first="flag", lo="pos", hi="pos",
                                        points_per_decade="count", iterations="count"), cost=4),
     "fxlms.filter_model": _spec(lambda: dict(zeta=0.5, fn_hz=40.0),
                                 dict(zeta="pos", fn_hz="freq", Ts="pos")),
     "fxlms.filtered_reference": _spec(lambda: dict(Gu_hat=obj("GB"), d=obj("D")),
-                                      dict(Gu_hat="sys", d="arr")),
+                                      dict(Gu_hat="sys", d="barr")),
     "fxlms.fit_candidates": _spec(lambda: dict(f_hz=np.linspace(10.0, 200.0, 12),
                                                H=np.exp(-1j * np.linspace(0.1, 2.0, 12)), Ts=T2,
                                                fir_orders=(0, 2), iir_orders=(1,)),
@@ -508,19 +520,19 @@ SPEC |= {
                                 iterations="count")),
     "fxlms.floquet_radii": _spec(lambda: dict(Gu=obj("GU"), Gu_hat=obj("GB"), f_hz=48.0,
                                               mus=[0.1, 0.2]),
-                                 dict(Gu="sys", Gu_hat="sys", f_hz="freq", mus="parr",
+                                 dict(Gu="sys", Gu_hat="sys2", f_hz="freq", mus="barr",
                                       normalised="flag", update_first="flag")),
     "fxlms.floquet_radius": _spec(lambda: dict(Gu=obj("GU"), Gu_hat=obj("GB"), f_hz=48.0,
                                                mu=0.1),
-                                  dict(Gu="sys", Gu_hat="sys", f_hz="freq", mu="pos",
+                                  dict(Gu="sys", Gu_hat="sys2", f_hz="freq", mu="pos",
                                        normalised="flag", update_sign="choice",
                                        update_first="flag", phase="real")),
     "fxlms.growth_steps": _spec(lambda: dict(eps_norm=obj("eps")),
                                 dict(eps_norm="arr", tol="nonneg", floor="nonneg")),
     "fxlms.ideal_compensator": _spec(lambda: dict(Gu=obj("GU"), Gd=obj("GD"), f_hz=48.0),
-                                     dict(Gu="sys", Gd="sys", f_hz="freq")),
+                                     dict(Gu="sys", Gd="sys2", f_hz="arr")),
     "fxlms.ideal_filter": _spec(lambda: dict(Gu=obj("GU"), Gd=obj("GD")),
-                                dict(Gu="sys", Gd="sys")),
+                                dict(Gu="sys", Gd="sys2")),
     "fxlms.mean_condition": _spec(lambda: dict(P=1.0 + 0.2j, mu=0.1, V=1.0),
                                   dict(P="cplx", mu="pos", V="pos")),
     "fxlms.mean_condition_exact": _spec(lambda: dict(FX, mu=0.1, V=1.0),
@@ -535,13 +547,13 @@ SPEC |= {
     "fxlms.mu_max_mean": _spec(lambda: dict(P=1.0 + 0.2j, V=1.0), dict(P="cplx", V="pos")),
     "fxlms.mu_max_normalised": _spec(lambda: dict(P=1.0 + 0.2j), dict(P="cplx")),
     "fxlms.phase_ratio_deg": _spec(lambda: dict(Gu=obj("GU"), Gu_hat=obj("GB"), f_hz=48.0),
-                                   dict(Gu="sys", Gu_hat="sys", f_hz="freq", Ts="pos")),
+                                   dict(Gu="sys", Gu_hat="sys2", f_hz="freq", Ts="pos")),
     "fxlms.plant": _spec(lambda: {}, dict(zeta="pos", fn_hz="freq", tau="pos", K="pos",
                                           Ts="pos")),
     "fxlms.q2": _spec(lambda: dict(v=obj("V"), **FX, mu=0.1),
                       dict(v="arr", **FXK, mu="parr")),
     "fxlms.ratio": _spec(lambda: dict(Gu=obj("GU"), Gu_hat=obj("GB"), f_hz=48.0),
-                         dict(Gu="sys", Gu_hat="sys", f_hz="arr")),
+                         dict(Gu="sys", Gu_hat="sys2", f_hz="arr")),
     "fxlms.ratio_model": _spec(lambda: dict(Gu=obj("GU"), P=1.0 + 0.2j, f_hz=48.0),
                                dict(Gu="sys", P="cplx", f_hz="freq")),
     "fxlms.relative_rms": _spec(lambda: dict(H=[1.0 + 1j, 2.0], reference=[1.0, 2.0 + 0.1j]),
@@ -550,7 +562,7 @@ SPEC |= {
                                 dict(zeta="pos", fn_hz="pos")),
     "fxlms.simulate": _spec(lambda: dict(Gu=obj("GU"), Gd=obj("GD"), d=obj("D"), v=obj("V"),
                                          mu=0.1),
-                            dict(Gu="sys", Gd="sys", d="arr", v="arr", mu="parr",
+                            dict(Gu="sys", Gd="sys2", d="arr", v="arr", mu="parr",
                                  w_init="arr", w_true="arr", start="count", normalised="flag",
                                  update_sign="choice", update_first="flag", noise="arr",
                                  every="count", keep="flag", signal_index="skip"), cost=2),
@@ -563,7 +575,7 @@ SPEC |= {
                                           normalised="flag", update_sign="choice",
                                           update_first="flag")),
     "fxlms.two_tap": _spec(lambda: dict(H=1.0 + 0.3j, f_hz=48.0, Ts=T2),
-                           dict(H="cplx", f_hz="freq", Ts="pos")),
+                           dict(H="carr", f_hz="arr", Ts="pos")),
 }
 
 # presentation only, and plotting.py belongs to another engineer's work
@@ -659,7 +671,9 @@ def calls(qual):
     options = []
     for param, kind in SPEC[qual]["kinds"].items():
         base = base_value(qual, param)
-        bad = _bad(kind, base)
+        default = inspect.signature(function(qual)).parameters.get(param)
+        optional = default is not None and default.default is None
+        bad = [v for v in _bad(kind, base) if not (optional and v is None)]
         edges = _edges(kind, base)
         if bad:
             options.append(st.tuples(st.just(param), st.sampled_from(bad), st.just(False)))

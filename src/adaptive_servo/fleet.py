@@ -200,7 +200,8 @@ def controller_response(f_hz, Ts=paper.TS, Td=paper.TD, estimator_model="derived
 
 def notches_from_lambda(lam, depth_db=paper.NOTCH_DEPTH_DB, xi=paper.NOTCH_XI, Ts=paper.TS):
     """(b, a) arrays (drives, 3) of the notches (61) for an array of lambda*."""
-    pairs = [notch.from_lambda(float(l), Ts, depth_db, xi) for l in np.atleast_1d(lam)]
+    lam = np.atleast_1d(finite_array("lam", lam, ndim=(0, 1)))
+    pairs = [notch.from_lambda(float(l), Ts, depth_db, xi) for l in lam]
     return np.array([p[0] for p in pairs]), np.array([p[1] for p in pairs])
 
 

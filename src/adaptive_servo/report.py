@@ -53,6 +53,10 @@ class Comparison:
     def __post_init__(self):
         if self.expect not in ("agree", "differ"):
             raise ValueError(f"expect must be 'agree' or 'differ', got {self.expect!r}")
+        from ._checks import finite, in_range
+        finite("printed", self.printed)
+        _real("ours", self.ours)              # NaN or inf allowed: a failed result fails its row
+        in_range("tol", self.tol, 0.0, np.inf)
 
     @property
     def difference(self):
@@ -252,8 +256,21 @@ def glue(name, value, fmt=None):
     return value
 
 
+def _real(name, value):
+    """float(value) for a real number (NaN included); TypeError for text or None."""
+    if isinstance(value, (str, bytes)):
+        raise TypeError(f"{name} must be a real number, got the string {value!r}")
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be a real number, got {value!r:.60}") from None
+
+
 def record(rows, chapter):
     """Write the rows of one chapter to the status folder (if the build asked for it)."""
+    if isinstance(rows, (str, bytes)) or not all(isinstance(r, (Comparison, Finding))
+                                                 for r in np.atleast_1d(np.array(rows, object))):
+        raise TypeError(f"rows must be a sequence of Comparison and Finding rows, got {rows!r:.60}")
     folder = os.environ.get(STATUS_DIR_ENV)
     if not folder:
         return None

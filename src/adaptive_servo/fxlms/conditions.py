@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from .._checks import finite_array, finite_complex, positive
+from .._checks import finite, finite_array, finite_complex, positive, positive_array
 from .models import _omega_T, two_tap
 
 
@@ -12,6 +12,7 @@ def mean_matrix(P, f_hz, Ts, mu, V):
     Entries 1 - mu V^2/2 {c0 + c1 cos wT}, -mu V^2/2 {c0 cos wT + c1 cos 2wT},
     -mu V^2/2 {c0 cos wT + c1}, with (c0, c1) of P (11)-(12) and V the amplitude of v^.
     """
+    f_hz = finite("f_hz", f_hz)                # one frequency: the paper's tone
     P = finite_complex("P", P)
     mu, V = positive("mu", mu), positive("V", V)
     c0, c1 = two_tap(P, f_hz, Ts)
@@ -35,6 +36,7 @@ def characteristic_coefficients(P, f_hz, Ts, mu, V, printed=False):
     c0 + c1 cos wT = X and c0^2 + 2 c0 c1 cos wT + c1^2 = abs(P)^2.  The printed (15) lacks
     the factor sin^2(wT) in a2 (``printed=True`` returns that form); (16)-(17) have it.
     """
+    f_hz = finite("f_hz", f_hz)                # one frequency: the paper's tone
     P = finite_complex("P", P)
     mu, V = positive("mu", mu), positive("V", V)
     wT = _omega_T(f_hz, Ts)
@@ -56,6 +58,7 @@ def mean_condition_exact(P, f_hz, Ts, mu, V):
 
 def mu_limit_mean_exact(P, f_hz, Ts, V):
     """Largest mu for which the averaged system (14) is stable (from (16)-(17)), or 0."""
+    f_hz = finite("f_hz", f_hz)                # one frequency: the paper's tone
     P = finite_complex("P", P)
     V = positive("V", V)
     X = float(np.real(P))
@@ -92,6 +95,7 @@ def mu_max_mean(P, V):
 
 def absolute_phase_condition(P, f_hz, Ts):
     """The paper's absolute-convergence phase condition (26): -wT < angle P < wT."""
+    f_hz = finite("f_hz", f_hz)                # one frequency: the paper's tone
     P = finite_complex("P", P)
     return bool(abs(np.angle(P)) < _omega_T(f_hz, Ts))
 
@@ -119,8 +123,10 @@ def q2(v, P, f_hz, Ts, mu):
     rank-one update.  For the normalised algorithm pass mu / (v_k^2 + v_{k-1}^2).
     """
     v = finite_array("v", v, ndim=1)
-    c0, c1 = two_tap(P, f_hz, Ts)
-    mu = np.asarray(mu, float)
+    c0, c1 = two_tap(finite_complex("P", P), f_hz, Ts)
+    mu = positive_array("mu", mu)
+    if mu.ndim and mu.shape != v.shape:
+        raise ValueError(f"mu must be a scalar or have the shape of v {v.shape}, got {mu.shape}")
     if mu.ndim:
         mu = mu[2:]
     return 1 - mu * (c0 * (v[2:] ** 2 + v[1:-1] ** 2) + c1 * (v[2:] * v[1:-1] + v[1:-1] * v[:-2]))

@@ -6,7 +6,7 @@ from fractions import Fraction
 import numpy as np
 from numba import njit
 
-from .._checks import finite_array, finite_complex, positive, positive_array
+from .._checks import count, finite, finite_array, finite_complex, positive, positive_array
 from ..lti import response_hz, shared_dt, ss_arrays
 from .models import _omega_T, two_tap
 from .simulation import _check_timing
@@ -68,6 +68,7 @@ def transition_matrix(Gu, d, v, mu, *, normalised=False, update_sign=-1, update_
     if v.shape != d.shape:
         raise ValueError(f"v must have the shape of d {d.shape}, got {v.shape}")
     mu = positive("mu", mu)
+    _check_sign(update_sign)
     _check_timing(Gu, update_first)
     Au, Bu, Cu, Du = ss_arrays(Gu)
     return _transition_kernel(Au, Bu, Cu, Du, d, v, mu, bool(normalised), float(update_sign),
@@ -107,7 +108,9 @@ def floquet_radius(Gu, Gu_hat, f_hz, mu, *, normalised=False, update_sign=-1,
     < 1 means the adaptation
     converges (exactly, for the noise-free tone), > 1 that it diverges.
     """
+    phase = finite("phase", phase)
     mu = positive("mu", mu)
+    _check_sign(update_sign)
     _check_timing(Gu, update_first)
     return _floquet_rho(_floquet_tone(Gu, Gu_hat, f_hz, phase), mu, normalised, update_sign,
                         update_first)
@@ -131,6 +134,11 @@ def _tone_period(f_hz, Ts):
     return Fraction(float(f_hz) * float(Ts)).limit_denominator(600).denominator
 
 
+def _check_sign(update_sign):
+    if isinstance(update_sign, bool) or update_sign not in (-1, 1):
+        raise ValueError(f"update_sign must be -1 or +1, got {update_sign!r}")
+
+
 def _first_unstable(unstable, lo, hi, points_per_decade, iterations):
     """First step size in [lo, hi] where ``unstable`` holds: a log scan, then bisection
     against the stable neighbour.  Returns 0.0 if lo is unstable, hi if no point is.
@@ -152,7 +160,7 @@ def _first_unstable(unstable, lo, hi, points_per_decade, iterations):
     if bad == 0:
         return 0.0
     a, b = grid[bad - 1], grid[bad]
-    for _ in range(int(iterations)):
+    for _ in range(count("iterations", iterations, 1)):
         mid = np.sqrt(a * b)
         a, b = (a, mid) if unstable(mid) else (mid, b)
     return float(a)
@@ -197,6 +205,8 @@ def eq9_floquet_radius(P, f_hz, Ts, mu, V=1.0, phase=_FLOQUET_PHASE):
     held (the step from (8) to (9)), so unlike :func:`floquet_radius` the plant has no
     memory; unlike the averaged (14) the variation within a period is kept.
     """
+    phase = finite("phase", phase)
+    f_hz = finite("f_hz", f_hz)                # one frequency: the paper's tone
     P = finite_complex("P", P)
     return _model13_radius(P, f_hz, Ts, positive("mu", mu), positive("V", V), False, phase)
 
@@ -209,6 +219,8 @@ def eq28_floquet_radius(P, f_hz, Ts, mu, phase=_FLOQUET_PHASE):
     1 and q2(k) = 1 - mu (c0 + c1 alpha) of (22)-(23); the product over a period
     decides whether the model (13) itself converges.  The tone's amplitude cancels.
     """
+    phase = finite("phase", phase)
+    f_hz = finite("f_hz", f_hz)                # one frequency: the paper's tone
     P = finite_complex("P", P)
     return _model13_radius(P, f_hz, Ts, positive("mu", mu), 1.0, True, phase)
 
@@ -216,6 +228,7 @@ def eq28_floquet_radius(P, f_hz, Ts, mu, phase=_FLOQUET_PHASE):
 def eq9_mu_limit(P, f_hz, Ts, V=1.0, lo=1e-5, hi=1e3, points_per_decade=50, iterations=50):
     """First mu with :func:`eq9_floquet_radius` at 1 (scanned as :func:`exact_mu_limit`):
     the step-size limit of (9)-(10) without averaging."""
+    f_hz = finite("f_hz", f_hz)                # one frequency: the paper's tone
     P = finite_complex("P", P)
     return _first_unstable(lambda mu: eq9_floquet_radius(P, f_hz, Ts, mu, V) >= 1.0,
                            lo, hi, points_per_decade, iterations)

@@ -37,7 +37,7 @@ def plant(zeta=paper.FX_ZETA, fn_hz=paper.FX_FN_HZ, tau=paper.FX_TAU, K=None,
 
 def filter_model(zeta, fn_hz, Ts=1.0 / paper.FX_SAMPLING_HZ):
     """The model G^u of Gu used to filter the reference: a ZOH-sampled second-order system."""
-    return zoh(second_order(zeta, fn_hz), Ts)
+    return zoh(second_order(zeta, below_nyquist("fn_hz", fn_hz, positive("Ts", Ts))), Ts)
 
 
 def _omega_T(f_hz, Ts):

@@ -1,0 +1,75 @@
+"""Our own fuzz campaign (issue 16): every public function, per parameter kind, gets
+generated bad inputs (NaN, inf, out-of-range, numeric strings, wrong types and shapes,
+continuous, MIMO or mis-sampled systems) and valid edge inputs (float32, read-only,
+Fortran-ordered arrays, lambda = +-1, a TransferFunction for a StateSpace).
+
+The contract: bad input raises ValueError (TypeError for a wrong type) and never another
+exception, a silent NaN/inf or a plausible value; valid edges work and stay finite.  The
+table and the generator live in tests/fuzz_cases.py; benchmarks/fuzz_report.py tallies
+the same calls.  KNOWN_GAPS lists what is not yet fixed, parameter by parameter, so the
+test holds the line on everything else; remove an entry when it is fixed.
+"""
+
+import inspect
+
+import pytest
+
+import fuzz_cases as fc
+from test_bad_input import _public_functions
+
+BROKEN = {"another exception", "silent non-finite", "plausible value",
+          "numeric string accepted", "edge failed"}
+MIN_CALLS = 3000
+
+# estimator.py is being reworked by another change (the LMS kernels) and was left alone
+# here: its counts (max_lag, n) are truncated, excitation takes a negative amplitude,
+# lms a step size given as a string array, fir_output and theorem1_step_limit a 2-D x,
+# and cost(lam) any real lam (overflowing to inf/NaN near 1e308).
+KNOWN_GAPS = {
+    "estimator.autocorrelation": {"max_lag": ("another exception", "numeric string accepted",
+                                              "plausible value")},
+    "estimator.cost": {"lam": ("plausible value", "silent non-finite")},
+    "estimator.excitation": {"amplitude": ("plausible value",), "n": ("plausible value",)},
+    "estimator.fir_output": {"x": ("plausible value",)},
+    "estimator.lms": {"mu": ("plausible value",)},
+    "estimator.theorem1_step_limit": {"x": ("plausible value",)},
+}
+
+
+# modules being written in concurrent changes: their authors add their fuzz entries
+NOT_YET_IN_THE_TABLE = {"rare", "scale"}
+
+
+def test_every_public_function_has_a_parameter_kind_table():
+    public = {q for q in _public_functions() if q.split(".")[0] not in NOT_YET_IN_THE_TABLE}
+    missing = sorted(public - set(fc.SPEC) - set(fc.NOT_FUZZED))
+    assert not missing, f"public functions without a fuzz entry in fuzz_cases.SPEC: {missing}"
+    assert not sorted(set(fc.SPEC) - public), "SPEC names functions that no longer exist"
+    untyped = []
+    for qual, spec in fc.SPEC.items():
+        params = inspect.signature(fc.function(qual)).parameters.values()
+        untyped += [f"{qual}({p.name})" for p in params
+                    if p.kind is not p.VAR_KEYWORD and p.name not in spec["kinds"]]
+    assert not untyped, f"parameters without a kind: {untyped}"
+
+
+@pytest.fixture(scope="module")
+def calls_made():
+    counts = {}
+    yield counts
+    if len(counts) == len(fc.SPEC):             # the whole table ran in this session
+        assert sum(counts.values()) >= MIN_CALLS, f"only {sum(counts.values())} calls"
+
+
+@pytest.mark.parametrize("qual", sorted(fc.SPEC))
+def test_contract_holds_under_generated_input(qual, calls_made):
+    calls_made[qual] = 0
+    gaps = KNOWN_GAPS.get(qual, {})
+
+    def record(param, value, edge):
+        calls_made[qual] += 1
+        row, why = fc.classify(qual, param, value, edge)
+        if row in BROKEN and row not in gaps.get(param, ()):
+            pytest.fail(f"{qual}({param}={value!r:.60}): {row}: {why}")
+
+    fc.drive(qual, record)
