@@ -5,12 +5,12 @@ left unrendered by MathJax (or rendered as an error), an output shows raw Markdo
 text (``| a | b |``) or a stray repr (``True``, ``None``, ``<Figure ...>``), an output area
 is empty, an output image has no numbered caption, a solution shows no executed output,
 an output image has fewer than 1.8 pixels per displayed pixel (figures are sent at
-twice their displayed size for projectors; SVG passes), an interactive figure whose
-sliders do not change its curves and read-out, a resource loaded from another host or
-a launch/repository link (Binder, Colab, GitHub, a thebe configuration), or a code
-block, output, table or equation is wider than its column.  A full-page screenshot of
-every page is written to _build/screenshots/.  Run by `make check-html` after
-`make book`.
+twice their displayed size for projectors; SVG passes) or is shown stretched, an
+interactive figure's sliders do not change its curves and read-out, a resource is
+loaded from another host, a page links to Binder, Colab or GitHub or carries a thebe
+configuration, or a code block, output, table or equation is wider than its column.
+A full-page screenshot of every page is written to _build/screenshots/.  Run by
+`make check-html` after `make book`.
 """
 
 import functools
@@ -44,8 +44,14 @@ const out_imgs = Array.from(document.querySelectorAll('.cell_output img, figure 
 const uncaptioned = out_imgs.filter(i => { const f = i.closest('figure');
   return !(f && f.querySelector('figcaption .caption-number')); }).length;
 // projector resolution: a raster image needs >= 1.8 pixels per displayed pixel; an image
-// in a closed drop-down has no layout, so its width attribute is what it will show at
-const shown_width = i => i.clientWidth || parseFloat(i.getAttribute('width')) || i.naturalWidth;
+// in a closed drop-down has no layout, so its inline width is what it will show at
+const shown_width = i => i.clientWidth || parseFloat(i.style.width) || parseFloat(i.getAttribute('width'))
+  || i.naturalWidth;
+// ... and is shown with its own aspect ratio (a width scaled down with a fixed height
+// would stretch it)
+const distorted = out_imgs.filter(i => i.clientWidth && i.naturalWidth && Math.abs(
+    (i.clientWidth / i.clientHeight) / (i.naturalWidth / i.naturalHeight) - 1) > 0.02)
+  .map(i => `${(i.currentSrc || i.src).split('/').pop().slice(0, 12)}: ${i.clientWidth}x${i.clientHeight}`);
 const lowres = out_imgs.filter(i => !/\.svg([?#]|$)/i.test(i.currentSrc || i.src))
   .filter(i => i.naturalWidth < 1.8 * shown_width(i))
   .map(i => `${(i.currentSrc || i.src).split('/').pop().slice(0, 12)}: ${i.naturalWidth} px shown at ${shown_width(i)}`);
@@ -65,7 +71,7 @@ for (const e of document.querySelectorAll('article pre, article .cell_output, ar
 }
 return {images: imgs.length, bad_imgs: bad_imgs, maths: maths.length, unrendered: unrendered, math_errors: errors,
         raw_tables: raw_tables, stray: stray, empty: empty, figures: out_imgs.length, uncaptioned: uncaptioned,
-        lowres: lowres, foreign: foreign, launch: launch,
+        lowres: lowres, distorted: distorted, foreign: foreign, launch: launch,
         solutions: solutions.length, empty_solutions: empty_solutions, wide: wide,
         height: document.documentElement.scrollHeight};
 """
@@ -181,6 +187,9 @@ def main():
             if state["lowres"]:
                 problems.append(f"{len(state['lowres'])} output images below 1.8 pixels per displayed "
                                 f"pixel (not retina), e.g. {state['lowres'][:3]}")
+            if state["distorted"]:
+                problems.append(f"{len(state['distorted'])} output images shown at another aspect ratio "
+                                f"than their own, e.g. {state['distorted'][:3]}")
             if state["foreign"] or state["launch"]:
                 problems.append(f"links to nowhere / outside the book: {(state['foreign'] + state['launch'])[:3]}")
             for ex in explorers:

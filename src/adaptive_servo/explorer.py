@@ -269,7 +269,8 @@ _SCRIPT = """(function () {
 })();""" % {"gap": GAP}
 
 _STYLE = """<style>
-.as-explorer {max-width: 100%%; margin: 0.5em 0 1em 0; font-size: %(font)dpx;}
+.as-explorer {max-width: 100%%; margin: 0.5em 0 1em 0; font-size: %(font)dpx;
+  text-align: left;}
 .as-explorer svg {display: block; width: 100%%; height: auto; font-size: %(font)dpx;
   font-family: inherit;}
 .as-explorer .as-grid {stroke: #ddd; stroke-width: 1;}

@@ -251,7 +251,7 @@ def fxlms_explorer(angles_deg=tuple(np.arange(-170.0, 171.0, 10.0)),
                   "Re P [-]", "Im P [-]", (-r, r), (-r, r), height=230, width=230,
                   legend="lower left")
     trace = Panel((Curve([t_s[0], t_s[-1]], [1.0, 1.0], "", GREY, "5 4", 1.2),
-                   Curve(t_s, eps, "|ε(k)|")),
+                   Curve(t_s, eps, "error norm |ε(k)|")),
                   "time [s]", "|ε| = |W − Ŵ| [-]", (0, t_s[-1]), (1e-6, 1e3), ylog=True,
                   height=230, legend="upper right")
     ex = explorer("fxlms", [Slider("angle of P [deg]", angles_deg, "{:+.0f}",
