@@ -1,5 +1,7 @@
 """Small helpers for discrete LTI systems shared by both papers' models."""
 
+import warnings
+
 import numpy as np
 import control
 from numba import njit
@@ -136,4 +138,9 @@ def simulate(sys, u):
     y = np.empty(u.size)
     _run_blocks(A[None], B[None, :, None], C[None], np.array([[D]]), max(u.size, 1),
                np.ascontiguousarray(u[:, None]), y)
+    if not np.isfinite(y).all():
+        # finite input, finite matrices: only an unstable system overflows
+        warnings.warn(f"lti.simulate: the output overflowed (largest pole magnitude "
+                      f"{np.max(np.abs(np.linalg.eigvals(A))):.6g}; the system is unstable)",
+                      RuntimeWarning, stacklevel=2)
     return y

@@ -8,11 +8,12 @@ gamma = max x_k^2 (35), sum_{i=k+1}^{k+h} x_i^2 >= delta for all k (36) and abs(
 """
 
 import math
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
-from ._checks import below_nyquist, count, finite, finite_array, in_range, positive, positive_array
+from ._checks import StepSizeWarning, below_nyquist, count, finite, finite_array, in_range, positive, positive_array
 from .estimator import fir_output, lambda_star as optimum_lambda
 
 
@@ -118,13 +119,23 @@ def y_star_bound_exact(amplitudes, tones_hz, lam_star, Ts):
     return float(np.sum(2 * np.abs(a) * np.abs(np.cos(w) - lam_star)))
 
 
+def _step_in_range(mu, x):
+    """mu itself; a StepSizeWarning when it leaves (38), 0 < mu < 1/gamma, where (39) and
+    the recursion's contraction are no longer guaranteed."""
+    gamma = float(np.max(x * x)) if x.size else 0.0
+    if gamma > 0 and mu * gamma >= 1:
+        warnings.warn(f"mu = {mu:g} is outside Theorem 1's range (38), 0 < mu < 1/gamma = "
+                      f"{1 / gamma:g}", StepSizeWarning, stacklevel=3)
+    return mu
+
+
 def error_recursion(x, mu, e0, lam_star):
     """Iterate (32) directly: e_{k+1} = (1 - mu x_{k-1}^2) e_k + mu q_k, from e_2 = e0.
 
     Returns e_k after each sample k >= 2, aligned with :func:`adaptive_servo.estimator.lms` output[2:].
     """
     x = finite_array("x", x, ndim=1)
-    mu = positive("mu", mu)
+    mu = _step_in_range(positive("mu", mu), x)
     qk = q(x, lam_star)
     e = finite("e0", e0)
     out = np.empty(qk.size)
@@ -137,7 +148,7 @@ def error_recursion(x, mu, e0, lam_star):
 def best_h(x, mu, lam_star=None, h_values=None):
     """The window h of (36) giving the tightest bound N(mu) for this signal and mu."""
     x = finite_array("x", x, ndim=1)
-    mu = positive("mu", mu)
+    mu = positive("mu", mu)      # no warning: theorem1 maps N(mu) up to and past 1/gamma
     if h_values is None:
         h_values = np.unique(np.geomspace(2, min(x.size // 4, 20000), 60).astype(int))
     best = None
