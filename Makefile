@@ -13,7 +13,7 @@ export OPENBLAS_NUM_THREADS := 1
 export OMP_NUM_THREADS := 1
 export MKL_NUM_THREADS := 1
 
-.PHONY: book test unit nbval strip clean venv bench check-html
+.PHONY: book test unit nbval strip clean venv bench check-html bench-scale
 
 venv: $(STAMP)
 
@@ -55,6 +55,12 @@ bench: $(STAMP)
 	$(BIN)/python -m pip install --quiet -e '.[book,bench]'
 	$(BIN)/python benchmarks/bench_kernels.py
 	$(BIN)/python benchmarks/time_chapters.py
+
+# Fleet cost against size (10^2 ... 10^6 drives) in process and on a 2-worker dask
+# LocalCluster (the optional [scale] extra); minutes of CPU, never part of `make test`.
+bench-scale: $(STAMP)
+	$(BIN)/python -m pip install --quiet -e '.[book,scale]'
+	$(BIN)/python benchmarks/fleet_scaling.py
 
 # Open every built page in headless Chromium: fails on JavaScript errors, images that do
 # not load and unrendered math; screenshots go to _build/screenshots/.  Installs

@@ -24,6 +24,7 @@ parts:
   - caption: "Part III: beyond the papers"
     chapters:
       - file: book/study_fleet
+      - file: book/study_ppm
       - file: book/study_lambda_bias
       - file: book/study_drift
       - file: book/study_fxlms_map

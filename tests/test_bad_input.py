@@ -10,6 +10,7 @@ from adaptive_servo import correction, ieej, population, tracking
 from adaptive_servo import (estimator, experiment, fleet, fxlms, hdd, lti, notch, paper,
                             plotting, report, theorem)
 from adaptive_servo import bias
+from adaptive_servo import rare, scale
 
 TS = paper.TS
 T2 = 1.0 / paper.FX_SAMPLING_HZ
@@ -19,6 +20,8 @@ GB = fxlms.filter_model(0.5, 40.0)
 L = hdd.open_loop()
 X = np.cos(0.7 * np.arange(200)) + 0.1 * np.sin(0.3 * np.arange(200))
 ONE = np.array([7400.0])
+RARE_POP = rare.Population()
+RARE_X = RARE_POP.sample(4, np.random.default_rng(0))
 
 # (function, args, kwargs, exception, fragment of the message)
 CASES = [
@@ -222,6 +225,28 @@ CASES = [
     (fxlms.relative_rms, ([1.0, 2.0], [1.0]), {}, ValueError, "H must have the shape of reference"),
     (fxlms.fit_candidates, ([1.0, 2.0], [1.0, 1.0], 1 / 600), {}, ValueError,
      "f_lo_hz must leave at least 3 points"),
+    # rare (importance sampling of rare failures) and scale (chunked fleets)
+    (rare.Population, (), {"spread": -0.01}, ValueError, "spread must lie in"),
+    (rare.Population, (), {"screen": 0.12}, ValueError, "above the Nyquist frequency"),
+    (rare.Mixture, ((RARE_POP,), (0.5,), np.zeros((1, 2)), np.eye(2)[None], np.array([0.4])), {},
+     ValueError, "sum\\(alphas\\) \\+ sum\\(betas\\) must be 1"),
+    (rare.widened, (RARE_POP, 0.5), {}, ValueError, "factor must lie in"),
+    (rare.cross_entropy_fit, (RARE_X, np.ones(3), np.ones(4, bool), [0.01, 0.01]), {}, ValueError,
+     "w and fail must have shape"),
+    (rare.cross_entropy_fit, (RARE_X, np.ones(4), np.zeros(4, bool), [0.01, 0.01]), {}, ValueError,
+     "fail must mark at least 2 points"),
+    (rare.estimate, (np.ones(4), np.ones(3, bool)), {}, ValueError, "fail must have the shape of w"),
+    (rare.estimate, (-np.ones(4), np.ones(4, bool)), {}, ValueError, "w must be >= 0"),
+    (rare.paper1_strategies, (fleet.draw(2).plants(), hdd.controller(Ts=1e-4)), {}, ValueError,
+     "controller.dt must equal"),
+    (rare.failures, (RARE_POP, np.ones((3, 4)), [100.0]), {}, ValueError, "x must have shape \\(n, 5\\)"),
+    (rare.proposal_from_pilot, (rare.widened(RARE_POP), RARE_X, {"s": {"unstable": np.zeros(4, bool)}},
+                                (RARE_POP,)), {}, ValueError, "the pilot found no event"),
+    (rare.grid_hz, (5,), {}, ValueError, "n_low must lie in"),
+    (scale.chunk_flags, (RARE_POP, 0, np.random.SeedSequence(0), [100.0]), {}, ValueError, "n must lie in"),
+    (scale.flags, (RARE_POP, 0), {}, ValueError, "n must lie in"),
+    (scale.counts, (RARE_POP, 10), {"chunk": 0}, ValueError, "chunk must lie in"),
+    (scale.local_client, (0,), {}, ValueError, "workers must lie in"),
     # report
     (report.table, (("a", "b"), [(1.0, 2.0)]), {"formats": (".1f",)}, ValueError, "formats must give one entry per column"),
     (report.Comparison, ("x", "s", 1.0, 1.0, 0.1), {"expect": "perhaps"}, ValueError, "expect must be 'agree' or 'differ'"),
@@ -258,6 +283,7 @@ EXEMPT = {
     "plotting.bode": "presentation only",
     "plotting.mark_frequency": "presentation only",
     "plotting.class_map": "presentation only",
+    "scale.main": "the command line; its numbers go to rare.Population and scale.counts",
 }
 
 
@@ -276,7 +302,7 @@ def test_bad_input_raises_a_clear_error(func, args, kwargs, exc, fragment):
 
 def _public_functions():
     for module in (hdd, lti, notch, estimator, theorem, experiment, fleet, fxlms, report, plotting,
-                   ieej, bias, correction, tracking, population):
+                   ieej, bias, correction, tracking, population, rare, scale):
         short = module.__name__.split(".")[-1]
         for name, obj in vars(module).items():
             if name.startswith("_") or not callable(obj) or inspect.isclass(obj) and name != "Comparison":
@@ -298,7 +324,7 @@ def test_every_public_function_has_a_docstring():
     for qual in _public_functions():
         module_name, name = qual.split(".")
         modules = (hdd, lti, notch, estimator, theorem, experiment, fleet, fxlms, report, plotting, ieej,
-                   bias, correction, tracking, population)
+                   bias, correction, tracking, population, rare, scale)
         obj = getattr({m.__name__.split(".")[-1]: m for m in modules}[module_name], name)
         if not (obj.__doc__ or "").strip():
             undocumented.append(qual)

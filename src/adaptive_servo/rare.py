@@ -306,12 +306,16 @@ def failures(pop, x, f_hz, controller=None, gm_min_db=3.0, pm_min_deg=30.0, chun
 
 
 def proposal_from_pilot(pilot, x, flags, populations, alpha=0.1, max_rate=0.05, min_hits=5,
-                        floor=0.3):
+                        floor=1.0):
     """The next proposal after one cross-entropy step: a Gaussian (:func:`cross_entropy_fit`)
     for every (strategy, event, population) whose failures the sample saw at least
     ``min_hits`` times and estimated below ``max_rate`` (a common event needs no help),
     in equal shares, plus a defensive share ``alpha`` of every population, which bounds
-    each population's weights by 1/alpha.
+    each population's weights by 1/alpha.  ``floor``: the Gaussians' standard deviations
+    are at least ``floor`` times the population's spread; the drives' failure regions
+    are broad bands bent by damping and temperature, and narrower Gaussians (0.3, 0.7)
+    missed parts of them: against a million-drive brute force their estimates came out
+    up to 2.7 standard errors low, with 1.0 within 1.6.
 
     ``pilot``: the proposal that drew ``x``; ``flags``: :func:`failures` of ``x``.
     Returns (Mixture, list of the (strategy, event, population index) fitted)."""
