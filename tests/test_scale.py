@@ -22,7 +22,9 @@ def test_dask_gives_the_in_process_results():
     pytest.importorskip("dask")
     pytest.importorskip("distributed")
     here = scale.flags(POP, 150, seed=3, chunk=50, f_hz=GRID)
-    client = scale.local_client(2)
+    # worker threads, not processes: the same scheduler, chunks and seeds without
+    # starting and importing two interpreters (seconds on a loaded machine)
+    client = scale.local_client(2, processes=False)
     try:
         there = scale.flags(POP, 150, seed=3, chunk=50, f_hz=GRID, client=client)
         total = scale.counts(POP, 150, seed=3, chunk=50, f_hz=GRID, client=client)

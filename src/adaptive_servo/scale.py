@@ -126,15 +126,18 @@ def counts(pop, n, seed=0, chunk=10_000, f_hz=None, client=None, progress=False,
     return total
 
 
-def local_client(workers=2):
-    """A dask.distributed Client on a LocalCluster of ``workers`` single-threaded worker
-    processes (numpy's own threads limited to one, so workers do not compete)."""
+def local_client(workers=2, processes=True):
+    """A dask.distributed Client on a LocalCluster of ``workers`` single-threaded workers
+    (numpy's own threads limited to one, so workers do not compete): separate processes,
+    or with ``processes=False`` threads of this process (starts in a fraction of the
+    time, which a unit test wants; the results are the same)."""
     workers = int(in_range("workers", workers, 1, 256))
     from distributed import Client, LocalCluster
-    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                           dashboard_address=":0",
-                           env={"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",
-                                "MKL_NUM_THREADS": "1"})
+    # a worker process's environment is set by its nanny; threads share this process's
+    one = {"env": {k: "1" for k in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS",
+                                    "MKL_NUM_THREADS")}} if processes else {}
+    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=bool(processes),
+                           dashboard_address=":0", **one)
     return Client(cluster)
 
 
