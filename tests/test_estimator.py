@@ -14,7 +14,12 @@ TS = paper.TS
 
 
 def lms_reference(x, mu, lam0=0.0):
-    """Plain-Python oracle of (31): lambda after each sample."""
+    """Plain-Python oracle of (31): lambda after each sample.
+
+    The kernels evaluate (31) in its FMA form, which rounds differently: each step
+    adds a few 1e-16 and no step amplifies earlier differences (|1 - mu x^2| <= 1 below
+    Theorem 1's limit), so the 1e-12 of the tests holds for their few thousand steps
+    (measured: below 1e-15)."""
     lam = lam0
     out = []
     for k in range(len(x)):
@@ -47,8 +52,8 @@ def test_lms_batch_equals_single_runs(tones_signal):
 
 
 @pytest.mark.parametrize("rows", [8, 13, 16, 21, 37])
-def test_lms_tiled_batch_path_equals_plain_loop(rows):
-    """Batches of 8 or more rows run the tiled kernel (16-row tiles); incomplete tiles included."""
+def test_lms_row_major_batch_equals_plain_loop(rows):
+    """A C-ordered batch runs row by row; no state may leak from one row to the next."""
     rng = np.random.default_rng(rows)
     x = rng.standard_normal((rows, 1300))
     got = est.lms(x, 2e-3, lam0=-0.3)
@@ -57,6 +62,18 @@ def test_lms_tiled_batch_path_equals_plain_loop(rows):
         ref = lms_reference(x[b], 2e-3, -0.3)
         assert np.max(np.abs(got[b] - ref)) < 1e-12
         assert abs(final[b] - ref[-1]) < 1e-12
+
+
+@pytest.mark.parametrize("every", [2, 3, 7, 499, 500, 501, 900])
+def test_lms_row_major_decimation_equals_plain_loop(every):
+    """Kept values fall on samples every-1, 2 every-1, ...: the first ones on samples 0
+    and 1 (lam0), a last stretch shorter than `every`, or none at all (every > n)."""
+    x = np.random.default_rng(every).standard_normal((2, 500))
+    got = est.lms(x, 5e-3, lam0=0.1, every=every)
+    assert got.shape == (2, 500 // every)
+    for b in range(2):
+        ref = lms_reference(x[b], 5e-3, 0.1)
+        assert np.max(np.abs(got[b] - ref[every - 1::every][: got.shape[1]]), initial=0) < 1e-12
 
 
 
@@ -190,11 +207,11 @@ def test_lms_out_argument_is_filled_and_checked(tones_signal):
         est.lms(tones_signal, 1e-4, out=np.empty(5))
 
 
-@pytest.mark.parametrize("layout", ["single", "rows", "tiles", "interleaved"])
+@pytest.mark.parametrize("layout", ["single", "rows", "interleaved"])
 @pytest.mark.parametrize("where", [0, 1, 5, -2, -1])
 def test_non_finite_sample_anywhere_is_rejected(layout, where):
     """Every kernel lets a NaN or inf reach lambda; first, second, middle and last samples."""
-    rows = {"single": 1, "rows": 3, "tiles": 9, "interleaved": 9}[layout]
+    rows = {"single": 1, "rows": 9, "interleaved": 9}[layout]
     x = np.ones((rows, 50))
     x[-1, where] = np.nan if where % 2 else np.inf
     if layout == "interleaved":
@@ -203,19 +220,21 @@ def test_non_finite_sample_anywhere_is_rejected(layout, where):
         est.lms(x if rows > 1 else x[0], 1e-5)
 
 
-@pytest.mark.parametrize("layout", ["single", "tiles", "interleaved"])
+@pytest.mark.parametrize("layout", ["single", "rows", "interleaved"])
 @pytest.mark.parametrize("where", [0, 1, -1])
-def test_warning_uses_the_largest_sample_including_the_ends(layout, where):
+@pytest.mark.parametrize("final_only", [False, True])
+def test_warning_uses_the_largest_sample_including_the_ends(layout, where, final_only):
+    """gamma is gathered inside each kernel's loop (trajectory and final-only loops)."""
     rows = 1 if layout == "single" else 9
     x = np.ones((rows, 50))
     x[-1, where] = 100.0            # gamma = 1e4 sits in the first, second or last sample
     if layout == "interleaved":
         x = np.asfortranarray(x)
     with pytest.warns(est.StepSizeWarning):
-        est.lms(x if rows > 1 else x[0], 2e-4)
+        est.lms(x if rows > 1 else x[0], 2e-4, final_only=final_only)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        est.lms(x if rows > 1 else x[0], 0.9e-4)
+        est.lms(x if rows > 1 else x[0], 0.9e-4, final_only=final_only)
 
 
 def test_bandpass_gain_against_the_response_at_fc():

@@ -4,14 +4,17 @@ The estimator excites the servo loop with a multi-tone signal (10), band-passes 
 PES (12), and tunes the zero of the 2-tap FIR filter y_k = x_k - 2 lambda x_{k-1} + x_{k-2}
 (13) by LMS (31) until lambda settles at lambda* = R(1)/R(0) (21) ~ cos(w_r Ts) (22).
 
-The LMS recursion runs in one compiled kernel (numba) shared by the single-run and the
-batched path; a batch is axis 0 of the input.
+The LMS recursion runs in compiled kernels (numba): row by row for a single run or a
+row-major batch, across the realisations for an interleaved (Fortran-ordered) one; a
+batch is axis 0 of the input.
 """
 
 import warnings
 
 import numpy as np
-from numba import njit
+from llvmlite import ir
+from numba import njit, types
+from numba.extending import intrinsic
 
 from ._checks import StepSizeWarning, below_nyquist, finite_array, in_range, positive
 
@@ -143,6 +146,32 @@ def lambda_star_from_tones(amplitudes, tones_hz, Ts):
 # form to rounding (tests: 1e-12).  fastmath={"contract"} only allows fused multiply-add.
 _FAST = {"contract"}
 
+# A run row by row is one serial chain: few loads are in flight at a time and the
+# hardware prefetcher of the 2-core Xeon VM does not run far enough ahead, so the loop
+# waited on memory.  Asking for x and out 1024 samples (8 KiB) ahead took a 5e6-sample
+# run from 550 to 800 M samples/s into reused memory and from 270 to 810 with the
+# final value only (the same loop with and without the hint).  The interleaved kernel
+# streams whole SIMD rows and has no hint: one measured 15-20 % slower there.
+_AHEAD = 1024
+
+
+@intrinsic
+def _prefetch(typingctx, a, i):
+    """Cache hint for element i of a's contiguous memory; i may lie past the end
+    (a prefetch never faults and has no effect on results)."""
+    if not (isinstance(a, types.Array) and isinstance(i, types.Integer)):
+        return None
+
+    def codegen(context, builder, sig, args):
+        data = context.make_array(sig.args[0])(context, builder, args[0]).data
+        i8p, i32 = ir.IntType(8).as_pointer(), ir.IntType(32)
+        fnty = ir.FunctionType(ir.VoidType(), [i8p, i32, i32, i32])
+        fn = builder.module.declare_intrinsic("llvm.prefetch", [i8p], fnty)
+        addr = builder.bitcast(builder.gep(data, [args[1]]), i8p)
+        builder.call(fn, [addr, i32(0), i32(3), i32(1)])   # read, keep, data cache
+        return context.get_dummy_value()
+    return types.void(a, i), codegen
+
 
 @njit(cache=True, fastmath=_FAST)
 def _lms_rows(x, mu, lam0, every, out, final):
@@ -150,123 +179,53 @@ def _lms_rows(x, mu, lam0, every, out, final):
 
     out[b, j] receives lambda after sample (j + 1) * every - 1; ``out`` may have zero
     columns when only the final value is wanted.  final[b] gets the last lambda.
-    Returns max x^2 (gamma of (35)).
+    Returns max x^2 (gamma of (35)), taken inside the recursion: the loop sees
+    samples 1 .. n-2 as x_{k-1}, the two ends are added separately.
     """
     batch, n = x.shape
     n_out = out.shape[1]
     h = 0.5 * mu
     gamma = 0.0
     for b in range(batch):
-        for k in range(n):
-            v = x[b, k]
-            if v * v > gamma:
-                gamma = v * v
-    for b in range(batch):
+        row = x[b]
+        o = out[b]
         lam = lam0
-        xm2 = x[b, 0]
-        xm1 = x[b, 1]
+        xm2 = row[0]
+        xm1 = row[1]
+        g = max(xm2 * xm2, row[n - 1] * row[n - 1])
         if every == 1 and n_out == n:
-            out[b, 0] = lam0
-            out[b, 1] = lam0
+            o[0] = lam0
+            o[1] = lam0
             for k in range(2, n):
-                xk = x[b, k]
-                lam = lam * (1.0 - mu * xm1 * xm1) + h * xm1 * (xk + xm2)
-                out[b, k] = lam
-                xm2 = xm1
-                xm1 = xk
-        elif n_out == 0:
-            for k in range(2, n):
-                xk = x[b, k]
-                lam = lam * (1.0 - mu * xm1 * xm1) + h * xm1 * (xk + xm2)
+                _prefetch(row, k + _AHEAD)
+                _prefetch(o, k + _AHEAD)
+                xk = row[k]
+                s = xm1 * xm1
+                lam = lam * (1.0 - mu * s) + h * xm1 * (xk + xm2)
+                o[k] = lam
+                g = max(g, s)
                 xm2 = xm1
                 xm1 = xk
         else:
-            j = 0
-            count = 0
-            for k in range(n):
-                if k >= 2:
-                    xk = x[b, k]
-                    lam = lam * (1.0 - mu * xm1 * xm1) + h * xm1 * (xk + xm2)
+            # stretches of `every` samples, lambda stored after each (stretch n_out is
+            # the rest of the row, stored nowhere; stretches ending before sample 2
+            # are empty and store lam0)
+            k0 = 2
+            for j in range(n_out + 1):
+                k1 = (j + 1) * every if j < n_out else n
+                for k in range(k0, k1):
+                    _prefetch(row, k + _AHEAD)
+                    xk = row[k]
+                    s = xm1 * xm1
+                    lam = lam * (1.0 - mu * s) + h * xm1 * (xk + xm2)
+                    g = max(g, s)
                     xm2 = xm1
                     xm1 = xk
-                count += 1
-                if count == every:
-                    count = 0
-                    if j < n_out:
-                        out[b, j] = lam
-                        j += 1
+                if j < n_out:
+                    o[j] = lam
+                k0 = max(k0, k1)
+        gamma = max(gamma, g)
         final[b] = lam
-    return gamma
-
-
-# Tile: 16 realisations side by side x 32 samples.  16 lanes give several independent
-# SIMD chains to hide the multiply-add latency of (31); short tiles keep the 16 input
-# and 16 output streams of a tile within L1.  Measured on the 2-core Xeon (1000 x 20000,
-# M samples/s, trajectory/final only): 8 x 512 310/485, 16 x 128 440/720,
-# 16 x 32 460-506/820-850, 32 x 32 185/870.
-_ROWS, _STEPS = 16, 32
-_MIN_TILED_BATCH = 8        # from 8 rows on, half-filled tiles still beat row by row
-
-
-@njit(cache=True, fastmath=_FAST)
-def _lms_tiles(x, mu, lam0, write, out, final, rows, steps):
-    """(31) for many realisations at once.
-
-    Tiles of ``rows`` realisations x ``steps`` samples are transposed into a small
-    buffer so that the independent recursions sit side by side in memory; LLVM then
-    runs them in SIMD lanes, and the results are transposed back.  ``write`` False
-    keeps only the final values.  Rows of an incomplete last tile use zero-padded
-    lanes that are never written out.  Returns max x^2 like :func:`_lms_rows`,
-    gathered lane by lane inside the SIMD loop (plus the first and last sample of
-    each row).
-    """
-    # rows/steps arrive as run-time values on purpose: with a compile-time width, LLVM
-    # unrolls the lane loop completely and then fails to vectorise it (measured: half
-    # the throughput).
-    batch, n = x.shape
-    h = 0.5 * mu
-    tx = np.zeros((steps + 2, rows))
-    to = np.empty((steps, rows))
-    lam = np.empty(rows)
-    g = np.zeros(rows)      # lane-wise max x^2, updated in the SIMD loop so that no
-    gamma = 0.0             # extra serial chain is added
-    for b0 in range(0, batch, rows):
-        nb = min(rows, batch - b0)
-        lam[:] = lam0
-        tx[:, :] = 0.0
-        if write:
-            for i in range(nb):
-                out[b0 + i, 0] = lam0
-                out[b0 + i, 1] = lam0
-        for k0 in range(2, n, steps):
-            kn = min(steps, n - k0)
-            for i in range(nb):
-                row = x[b0 + i]
-                for t in range(kn + 2):
-                    tx[t, i] = row[k0 - 2 + t]
-            for t in range(kn):
-                x2 = tx[t]
-                x1 = tx[t + 1]
-                x0 = tx[t + 2]
-                o = to[t]
-                for i in range(rows):
-                    s2 = x1[i] * x1[i]
-                    lam[i] = lam[i] * (1.0 - mu * s2) + h * x1[i] * (x0[i] + x2[i])
-                    o[i] = lam[i]
-                    g[i] = max(g[i], s2)
-            if write:
-                for i in range(nb):
-                    orow = out[b0 + i]
-                    for t in range(kn):
-                        orow[k0 + t] = to[t, i]
-        for i in range(nb):
-            final[b0 + i] = lam[i]
-            # the lane loop saw samples 1 .. n-2 of each row; add the two ends
-            for v in (x[b0 + i, 0], x[b0 + i, n - 1]):
-                gamma = max(gamma, v * v)
-        for i in range(rows):
-            gamma = max(gamma, g[i])
-            g[i] = 0.0
     return gamma
 
 
@@ -330,10 +289,10 @@ def lms(x, mu, lam0=0.0, *, every=1, final_only=False, out=None):
     ----------
     x : array, shape (n,) or (batch, n)
         Band-passed PES; a 2-D input holds one realisation per row.  Both memory
-        layouts are accepted: C order (each realisation contiguous) runs in tiles of
-        16 rows; Fortran order (realisations interleaved sample by sample, e.g.
-        ``noise_of_shape_n_batch.T``) runs without any copy and is the faster layout
-        for large batches.
+        layouts are accepted: C order (each realisation contiguous) runs row by row;
+        Fortran order (realisations interleaved sample by sample, e.g.
+        ``noise_of_shape_n_batch.T``) runs across the realisations in SIMD lanes,
+        without any copy, and is the faster layout when only final values are kept.
     mu : float > 0
         Step size.  A ``StepSizeWarning`` is issued when mu >= 1/gamma of the signal
         (Theorem 1, eq. (38)).
@@ -381,8 +340,6 @@ def lms(x, mu, lam0=0.0, *, every=1, final_only=False, out=None):
     final = np.empty(batch)
     if interleaved:
         gamma = _lms_interleaved(x2.T, mu, lam0, every, out.T, final)
-    elif batch >= _MIN_TILED_BATCH and (every == 1 or final_only):
-        gamma = _lms_tiles(x2, mu, lam0, not final_only, out, final, _ROWS, _STEPS)
     else:
         gamma = _lms_rows(x2, mu, lam0, every, out, final)
     # A NaN or inf anywhere in x reaches lambda (every sample enters (31) and
