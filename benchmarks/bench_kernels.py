@@ -2,7 +2,8 @@
 
 Run with `make bench` (it installs padasip and builds the C reference with gcc -O3).
 Prints figures only; nothing here is asserted by the tests.  Each timing is the best
-of several repeats, since this 2-core machine is shared and noisy.
+of several repeats, since this 2-core machine is shared and noisy; the LMS table
+also prints the median, and times each numba case in turn with its C loop.
 """
 
 import ctypes
@@ -22,13 +23,31 @@ from adaptive_servo import estimator, experiment, fxlms, hdd, lti, paper
 HERE = pathlib.Path(__file__).resolve().parent
 
 
-def best_of(fn, repeats=5):
+def times_of(fn, repeats, clock=time.perf_counter):
     times = []
     for _ in range(repeats):
-        start = time.perf_counter()
+        start = clock()
         fn()
-        times.append(time.perf_counter() - start)
-    return min(times)
+        times.append(clock() - start)
+    return times
+
+
+def best_of(fn, repeats=5):
+    return min(times_of(fn, repeats))
+
+
+def paired(fns, repeats):
+    """CPU times of several functions called in turn, round after round, so that each
+    one sees the same load of this shared machine; one list of times per function.
+
+    CPU time (time.process_time) leaves out the time this process waits for a core
+    while other jobs run; it includes page faults and waiting on memory, and for
+    these single-threaded loops it equals wall time on an idle machine."""
+    times = [[] for _ in fns]
+    for _ in range(repeats):
+        for fn, t in zip(fns, times):
+            t += times_of(fn, 1, clock=time.process_time)
+    return times
 
 
 def build_c():
@@ -36,17 +55,20 @@ def build_c():
     subprocess.run(["gcc", "-O3", "-march=native", "-shared", "-fPIC", "-o", str(out),
                     str(HERE / "lms_ref.c")], check=True)
     lib = ctypes.CDLL(str(out))
-    dp = ctypes.POINTER(ctypes.c_double)
-    lib.lms_single.argtypes = [dp, ctypes.c_long, ctypes.c_double, ctypes.c_double, dp]
-    lib.lms_interleaved.argtypes = [dp, ctypes.c_long, ctypes.c_long, ctypes.c_double,
-                                    ctypes.c_double, dp, dp]
-    lib.lms_rows.argtypes = [dp, ctypes.c_long, ctypes.c_long, ctypes.c_double,
-                             ctypes.c_double, dp]
+    dp, n, d, form = ctypes.POINTER(ctypes.c_double), ctypes.c_long, ctypes.c_double, ctypes.c_int
+    lib.lms_single.argtypes = [dp, n, d, d, dp, form]
+    lib.lms_final.argtypes = [dp, n, d, d]
+    lib.lms_final.restype = d
+    lib.lms_interleaved.argtypes = [dp, n, n, d, d, dp, dp, form]
+    lib.lms_rows.argtypes = [dp, n, n, d, d, dp, dp, form]
     return lib
 
 
 def ptr(a):
-    return a.ctypes.data_as(ctypes.POINTER(ctypes.c_double))
+    return None if a is None else a.ctypes.data_as(ctypes.POINTER(ctypes.c_double))
+
+
+PLAIN, FMA = 0, 1
 
 
 def plain_python(x, mu, lam=0.0):
@@ -69,27 +91,108 @@ def cpu_name():
     return platform.processor() or "unknown"
 
 
-def main():
-    print(f"machine: {cpu_name()}, {os.cpu_count()} cores, Python {platform.python_version()}")
-    rng = np.random.default_rng(0)
-    mu = 1e-3
-    rows = []
+def lms_table(title, cases, repeats):
+    """Print one block of the LMS table.  cases: (label, numba fn, C fn, samples);
+    each pair is timed in alternation, best of ``repeats`` with the median beside it."""
+    print(f"\n{title}")
+    for label, nb_fn, c_fn, samples in cases:
+        t_nb, t_c = paired([nb_fn, c_fn], repeats)
+        nb, c = samples / np.min(t_nb) / 1e6, samples / np.min(t_c) / 1e6
+        nb_med, c_med = samples / np.median(t_nb) / 1e6, samples / np.median(t_c) / 1e6
+        print(f"  {label:46s} {nb:7.0f} ({nb_med:4.0f}) {c:7.0f} ({c_med:4.0f})  {nb / c:5.2f}")
 
-    # --- LMS, one long run ----------------------------------------------------------
+
+def lms_benchmark(rng, mu):
+    lib = build_c()
+    print("\nLMS (31), M samples/s of CPU time: best of several runs (median in brackets), "
+          "each\nnumba case timed in turn with its C loop; ratio = numba / C, best against "
+          "best.  C loops\nare gcc -O3 -march=native in the FMA form of the kernels unless "
+          "labelled plain form;\nthe floor rows time numpy writing 2*x into a fresh array "
+          "(the cost of fresh memory).\nGoal (issue 14): ratio >= 0.8 in the first three "
+          "rows of each block.")
+    print(f"  {'case':46s} {'numba':>14s} {'C':>14s}  {'ratio':>5s}")
+
+    # --- one long run -------------------------------------------------------------
     n = 5_000_000
     x = rng.standard_normal(n)
     estimator.lms(x[:10], mu)
     estimator.lms(x[:10], mu, final_only=True)
-    t_nb = best_of(lambda: estimator.lms(x, mu))
-    out_1 = np.empty(n)
-    t_nb_reuse = best_of(lambda: estimator.lms(x, mu, out=out_1))
-    t_nb_final = best_of(lambda: estimator.lms(x, mu, final_only=True))
-    lib = build_c()
-    out_c = np.empty(n)
-    t_c = best_of(lambda: lib.lms_single(ptr(x), n, mu, 0.0, ptr(out_c)))
+    out_1, out_c = np.empty(n), np.empty(n)
+    lib.lms_single(ptr(x), n, mu, 0.0, ptr(out_c), FMA)
     assert np.max(np.abs(out_c - estimator.lms(x, mu))) < 1e-12
+    lib.lms_single(ptr(x), n, mu, 0.0, ptr(out_c), PLAIN)
+    assert np.max(np.abs(out_c - estimator.lms(x, mu))) < 1e-12
+
+    def c_single(form, fresh=False):
+        return lambda: lib.lms_single(ptr(x), n, mu, 0.0, ptr(np.empty(n) if fresh else out_c),
+                                      form)
+
+    lms_table(f"single run of {n:,} samples", [
+        ("fresh result (C into reused memory)", lambda: estimator.lms(x, mu), c_single(FMA), n),
+        ("into out= (both reuse memory)", lambda: estimator.lms(x, mu, out=out_1),
+         c_single(FMA), n),
+        ("final only (C loop without stores)",
+         lambda: estimator.lms(x, mu, final_only=True),
+         lambda: lib.lms_final(ptr(x), n, mu, 0.0), n),
+        ("extra: fresh result, C into a fresh array too", lambda: estimator.lms(x, mu),
+         c_single(FMA, fresh=True), n),
+        ("extra: into out=, against the C plain form",
+         lambda: estimator.lms(x, mu, out=out_1), c_single(PLAIN), n),
+        ("floor: numpy 2*x into a fresh array (not numba)",
+         lambda: np.multiply(x, 2.0), c_single(FMA), n)], repeats=15)
+
+    # --- 1000 realisations, in both memory layouts --------------------------------
+    # Interleaved ("F order": sample k of all realisations contiguous) and row-major
+    # ("C order", each realisation contiguous): both languages on both layouts, on the
+    # same numbers.
+    B, nb = 1000, 20_000
+    xi = np.ascontiguousarray(rng.standard_normal((B, nb)).T)   # interleaved, (nb, B)
+    xf = xi.T                                                   # the same memory as (B, nb), F order
+    xb = np.ascontiguousarray(xf)                               # row-major copy
+    ref = estimator.lms(xb, mu)
+    out_i, out_r, lam = np.empty((nb, B)), np.empty((B, nb)), np.empty(B)
+    for form in (PLAIN, FMA):
+        lib.lms_interleaved(ptr(xi), nb, B, mu, 0.0, ptr(lam), ptr(out_i), form)
+        assert np.max(np.abs(out_i.T - ref)) < 1e-12
+        lib.lms_rows(ptr(xb), nb, B, mu, 0.0, ptr(lam), ptr(out_r), form)
+        assert np.max(np.abs(out_r - ref)) < 1e-12
+    estimator.lms(xf[:, :10], mu)
+    out_f = np.empty((B, nb), order="F")
+    estimator.lms(xf, mu, out=out_f)
+    assert np.max(np.abs(out_f - ref)) < 1e-12
+    out_b = np.empty((B, nb))
+
+    def c_batch(fn, data, out, form=FMA):
+        return lambda: fn(ptr(data), nb, B, mu, 0.0, ptr(lam), ptr(out() if callable(out)
+                                                                     else out), form)
+
+    for layout, data, fn, arr, out, reused in (
+            ("interleaved", xf, lib.lms_interleaved, xi, out_f, out_i),
+            ("row-major", xb, lib.lms_rows, xb, out_b, out_r)):
+        shape = reused.shape
+        lms_table(f"{B} x {nb:,} {layout}", [
+            ("fresh result (C into reused memory)", lambda: estimator.lms(data, mu),
+             c_batch(fn, arr, reused), B * nb),
+            ("into out= (both reuse memory)", lambda: estimator.lms(data, mu, out=out),
+             c_batch(fn, arr, reused), B * nb),
+            ("final only (C loop without stores)",
+             lambda: estimator.lms(data, mu, final_only=True), c_batch(fn, arr, None), B * nb),
+            ("extra: fresh result, C into a fresh array too", lambda: estimator.lms(data, mu),
+             c_batch(fn, arr, lambda: np.empty(shape)), B * nb),
+            ("extra: into out=, against the C plain form",
+             lambda: estimator.lms(data, mu, out=out), c_batch(fn, arr, reused, PLAIN), B * nb),
+            ("floor: numpy 2*x into a fresh array (not numba)",
+             lambda: np.multiply(arr, 2.0), c_batch(fn, arr, reused), B * nb)], repeats=7)
+    return x
+
+
+def lms_against_python(x, mu):
+    """The single run against a plain Python loop and padasip (extrapolated from a part)."""
+    n = x.size
+    cpu = time.process_time
+    t_nb = min(times_of(lambda: estimator.lms(x, mu), 5, cpu))
     m = 200_000
-    t_py = best_of(lambda: plain_python(x[:m], mu), repeats=3) * n / m
+    t_py = min(times_of(lambda: plain_python(x[:m], mu), 3, cpu)) * n / m
     assert np.max(np.abs(np.array(plain_python(x[:m], mu)) - estimator.lms(x[:m], mu))) < 1e-12
     try:
         import padasip
@@ -102,77 +205,25 @@ def main():
             f = padasip.filters.FilterLMS(1, mu=mu / 4, w="zeros")
             return f.run(desired, inputs)
 
-        t_pa = best_of(run_padasip, repeats=3) * n / mp
+        t_pa = min(times_of(run_padasip, 3, cpu)) * n / mp
         w_hist = run_padasip()[2][:, 0]
         # padasip logs w before each update: w_hist[k] is lambda after sample k + 1
         ref = estimator.lms(xs, mu)[1:-1]
         assert np.max(np.abs(w_hist - ref)) < 1e-12, "padasip and (31) disagree"
     except ImportError:
         t_pa = float("nan")
-    rows += [("LMS single run, numba, trajectory", n / t_nb),
-             ("LMS single run, numba, trajectory into out=", n / t_nb_reuse),
-             ("LMS single run, numba, final only", n / t_nb_final),
-             ("LMS single run, C -O3, trajectory", n / t_c),
-             ("LMS single run, plain Python floats", n / t_py),
-             ("LMS single run, padasip FilterLMS", n / t_pa)]
+    print(f"\nLMS single run, M samples/s (CPU time, best of 3-5): numba (fresh result) "
+          f"{n / t_nb / 1e6:.0f}, plain Python floats {n / t_py / 1e6:.2f} "
+          f"({t_py / t_nb:.0f}x slower),\npadasip FilterLMS {n / t_pa / 1e6:.2f} "
+          f"({t_pa / t_nb:.0f}x slower, goal >= 100)")
 
-    # --- LMS, 1000 realisations, in both memory layouts -----------------------------
-    # Row-major ("C order", x[b, k] with each realisation contiguous) and interleaved
-    # ("F order", sample k of all realisations contiguous).  Both languages run on
-    # both layouts, on the same numbers; each C loop writes into reused memory.
-    B, nb = 1000, 20_000
-    xi = np.ascontiguousarray(rng.standard_normal((B, nb)).T)   # interleaved, (nb, B)
-    xf = xi.T                                                   # the same memory as (B, nb), F order
-    xb = np.ascontiguousarray(xf)                               # row-major copy
-    ref = estimator.lms(xb, mu)
-    out_i = np.empty((nb, B))
-    out_r = np.empty((B, nb))
-    lam = np.empty(B)
-    t_c_b = best_of(lambda: lib.lms_interleaved(ptr(xi), nb, B, mu, 0.0, ptr(lam), ptr(out_i)), repeats=3)
-    assert np.max(np.abs(out_i.T - ref)) < 1e-12
-    t_c_r = best_of(lambda: lib.lms_rows(ptr(xb), nb, B, mu, 0.0, ptr(out_r)), repeats=3)
-    assert np.max(np.abs(out_r - ref)) < 1e-12
-    estimator.lms(xf[:, :10], mu)
-    t_nb_f = best_of(lambda: estimator.lms(xf, mu), repeats=3)
-    out_f = np.empty((B, nb), order="F")
-    t_nb_f_reuse = best_of(lambda: estimator.lms(xf, mu, out=out_f), repeats=3)
-    assert np.max(np.abs(out_f - ref)) < 1e-12
-    t_nb_ff = best_of(lambda: estimator.lms(xf, mu, final_only=True), repeats=3)
-    t_nb_b = best_of(lambda: estimator.lms(xb, mu), repeats=3)
-    out_b = np.empty_like(xb)
-    t_nb_b_reuse = best_of(lambda: estimator.lms(xb, mu, out=out_b), repeats=3)
-    t_nb_bf = best_of(lambda: estimator.lms(xb, mu, final_only=True), repeats=3)
-    rows += [("LMS 1000 x 20000 interleaved, numba, trajectory", B * nb / t_nb_f),
-             ("LMS 1000 x 20000 interleaved, numba, trajectory into out=", B * nb / t_nb_f_reuse),
-             ("LMS 1000 x 20000 interleaved, numba, final only", B * nb / t_nb_ff),
-             ("LMS 1000 x 20000 interleaved, C -O3, trajectory into out", B * nb / t_c_b),
-             ("LMS 1000 x 20000 row-major, numba, trajectory", B * nb / t_nb_b),
-             ("LMS 1000 x 20000 row-major, numba, trajectory into out=", B * nb / t_nb_b_reuse),
-             ("LMS 1000 x 20000 row-major, numba, final only", B * nb / t_nb_bf),
-             ("LMS 1000 x 20000 row-major, C -O3 row by row, into out", B * nb / t_c_r)]
 
-    print(f"\n{'kernel':60s} {'M samples/s':>12s}")
-    for name, rate in rows:
-        print(f"{name:60s} {rate / 1e6:12.2f}")
-    rate = dict(rows)
-    print("\nratios (goals in parentheses):")
-    print(f"  numba / C, single run      {rate['LMS single run, numba, trajectory'] / rate['LMS single run, C -O3, trajectory']:.2f}  (>= 0.5)")
-    print(f"  numba / padasip            {rate['LMS single run, numba, trajectory'] / rate['LMS single run, padasip FilterLMS']:.0f}  (>= 100)")
-    print(f"  numba / plain Python       {rate['LMS single run, numba, trajectory'] / rate['LMS single run, plain Python floats']:.0f}")
-    def r(name):
-        return rate["LMS 1000 x 20000 " + name]
-
-    c_i = r("interleaved, C -O3, trajectory into out")
-    c_r = r("row-major, C -O3 row by row, into out")
-    print(f"  numba / C, batched, interleaved, both into reused memory   "
-          f"{r('interleaved, numba, trajectory into out=') / c_i:.2f}  (>= 0.4)")
-    print(f"  numba / C, batched, interleaved, numba allocates its result "
-          f"{r('interleaved, numba, trajectory') / c_i:.2f}")
-    print(f"  numba / C, batched, row-major, both into reused memory     "
-          f"{r('row-major, numba, trajectory into out=') / c_r:.2f}")
-    print(f"  numba row-major / C interleaved (layouts differ)           "
-          f"{r('row-major, numba, trajectory into out=') / c_i:.2f}")
-    print(f"  numba out= / C, single     {rate['LMS single run, numba, trajectory into out='] / rate['LMS single run, C -O3, trajectory']:.2f}  (both write into reused memory)")
+def main():
+    print(f"machine: {cpu_name()}, {os.cpu_count()} cores, Python {platform.python_version()}")
+    rng = np.random.default_rng(0)
+    mu = 1e-3
+    x = lms_benchmark(rng, mu)
+    lms_against_python(x, mu)
 
     # --- FXLMS -----------------------------------------------------------------------
     T = 1.0 / paper.FX_SAMPLING_HZ
@@ -183,7 +234,7 @@ def main():
     fxlms.simulate(Gu, Gd, d[:10], v[:10], 0.1)
     t_chirp = best_of(lambda: fxlms.simulate(Gu, Gd, d, v, 0.1))
     phases, mus = np.linspace(-177.5, 177.5, 40), np.geomspace(3e-3, 3.0, 40)
-    fxlms.convergence_map(Gu, Gd, 48.0, phases[:2], mus[:2], seeds=1, n=100)
+    fxlms.convergence_map(Gu, Gd, 48.0, phases[:2], mus[:2], seeds=1, n=100, start=50)
     t_map = best_of(lambda: fxlms.convergence_map(Gu, Gd, 48.0, phases, mus, seeds=8), repeats=2)
     print(f"\nFXLMS 200-s chirp (120,000 samples with plant states): {t_chirp * 1e3:.1f} ms  (goal < 100 ms)")
     print(f"FXLMS 40 x 40 x 8-seed map of 2,000 samples, with the exact Floquet radii: {t_map:.2f} s  (goal < 5 s)")
