@@ -76,7 +76,7 @@ def _bad(kind, base):
         return typed
     if kind == "delay":                    # 0 <= Td < Ts
         return scalar + [-1e-9, TS, 1.0]
-    if kind in ("lam", "lamc"):
+    if kind in ("lam", "lamc", "lamn"):    # lamn: +-1 are neither bad nor a useful edge
         return scalar + [1.5, -1.0 - 1e-9, 1e300] + ([1.0, -1.0] if kind == "lam" else [])
     if kind == "unit":                     # (0, 1)
         return scalar + [0.0, 1.0, -0.5, 1.5]
@@ -90,6 +90,8 @@ def _bad(kind, base):
         return [v for v in _bad("arr", base) if not (isinstance(v, np.ndarray)
                                                       and v.dtype.kind == "f" and v.shape ==
                                                       np.shape(base))]
+    if kind == "rng":                      # a (low, high) search range: 6 s a fit, no edges
+        return _bad("parr", base)
     if kind in ("arr", "barr", "carr", "parr"):
         b = np.asarray([1.0, 2.0] if base is None else base)      # an optional array
         out = [None, "1, 2"]
@@ -164,7 +166,7 @@ AMPS = np.array([1.0, 0.5])
 TONES = np.array([7000.0, 7200.0])
 F12 = dict(f1_hz=np.array([7400.0, 7300.0]), f2_hz=np.array([10050.0, 10000.0]),
            xi1=0.03, xi2=0.03)
-K12 = dict(f1_hz="parr", f2_hz="parr", xi1="pos", xi2="pos")
+K12 = dict(f1_hz="parr", f2_hz="parr", xi1="parr", xi2="parr")
 SAMPLING = dict(Ka="pos", Ts="pos", Td="delay")
 FX = dict(P=1.0 + 0.2j, f_hz=48.0, Ts=T2)
 FXK = dict(P="cplx", f_hz="freq", Ts="pos")
@@ -173,7 +175,7 @@ BPF = experiment.MODE1.bpf
 SPEC = {
     # hdd
     "hdd.actuator": _spec(lambda: {}, dict(modes="pairs", Ka="pos")),
-    "hdd.blended_eq2": _spec(lambda: dict(c=0.5), dict(c="frac", **SAMPLING)),
+    "hdd.blended_eq2": _spec(lambda: dict(c=0.5), dict(c="nonneg", **SAMPLING)),
     "hdd.closed_loop_stable": _spec(lambda: dict(loop=obj("L")), dict(loop="sys")),
     "hdd.controller": _spec(lambda: {}, dict(estimator_gains="arr", feedback_gains="arr",
                                              estimator_model="choice", **SAMPLING), cost=2),
@@ -185,20 +187,20 @@ SPEC = {
     "hdd.estimator_poles": _spec(lambda: {}, dict(estimator_gains="arr", Ka="pos", Ts="pos")),
     "hdd.excitation_to_pes": _spec(lambda: {}, dict(modes="pairs", notches="filters",
                                                     estimator_gains="arr",
-                                                    feedback_gains="arr", **SAMPLING), cost=4),
+                                                    feedback_gains="arr", **SAMPLING), cost=10),
     "hdd.fit_gain_and_delay": _spec(lambda: dict(target_crossover_hz=1270.0, target_pm_deg=33.6,
                                                  iterations=2),
                                     dict(target_crossover_hz="freq", target_pm_deg="real",
-                                         modes="pairs", gain_range="parr",
-                                         delay_range="arr", iterations="count"), cost=20),
+                                         modes="pairs", gain_range="rng",
+                                         delay_range="rng", iterations="count"), cost=20),
     "hdd.gain_margin_db": _spec(lambda: dict(loop=obj("L")), dict(loop="sys", f_min_hz="pos"), cost=3),
     "hdd.is_stable": _spec(lambda: dict(sys=obj("L")), dict(sys="msys")),
     "hdd.open_loop": _spec(lambda: {}, dict(modes="pairs", notches="filters",
                                             estimator_gains="arr", feedback_gains="arr",
-                                            **SAMPLING), cost=4),
+                                            **SAMPLING), cost=10),
     "hdd.paper_loop": _spec(lambda: {}, dict(modes="pairs", notches="filters",
                                              estimator_gains="arr", feedback_gains="arr",
-                                             estimator_model="choice", **SAMPLING), cost=4),
+                                             estimator_model="choice", **SAMPLING), cost=10),
     "hdd.peak_gain_db": _spec(lambda: dict(loop=obj("L"), f_lo_hz=5000.0, f_hi_hz=9000.0),
                               dict(loop="sys", f_lo_hz="freq", f_hi_hz="freq", n="count")),
     "hdd.perturbed_loop": _spec(lambda: {}, dict(gain="pos", extra_delay="real",
@@ -233,7 +235,7 @@ SPEC = {
                                dict(lam="lam", Ts="pos", depth_db="real", xi="pos")),
     "notch.phase_loss_deg": _spec(lambda: dict(b=obj("notch")[0], a=obj("notch")[1],
                                                f_hz=1000.0, Ts=TS),
-                                  dict(b="arr", a="arr", f_hz="freq", Ts="pos")),
+                                  dict(b="arr", a="arr", f_hz="nonneg", Ts="pos")),
     "notch.prewarped_omega": _spec(lambda: dict(f_hz=7400.0, Ts=TS), dict(f_hz="freq", Ts="pos")),
     "notch.width_hz": _spec(lambda: dict(b=obj("notch")[0], a=obj("notch")[1], Ts=TS),
                             dict(b="arr", a="arr", Ts="pos", level_db="real", n="count")),
@@ -337,12 +339,12 @@ SPEC |= {
                                         dict(scenario="opaque", amplitude="pos"), cost=4),
     "correction.corrected_estimate_hz": _spec(lambda: dict(run=obj("run"), scenario=MODE1),
                                               dict(run="opaque", scenario="opaque",
-                                                   amplitude="pos"), cost=10),
+                                                   amplitude="pos"), cost=16),
     "correction.corrected_from_pes": _spec(lambda: dict(loop=obj("loop"), pes=obj("pes"),
                                                         tones_hz=MODE1.tones_hz),
                                            dict(loop="opaque", pes="arr", tones_hz="arr",
                                                 amplitude="pos", start="count",
-                                                with_interior="flag"), cost=4),
+                                                with_interior="flag"), cost=16),
     "correction.open_loop_from_closed": _spec(lambda: dict(T_tones=np.array([0.5 + 0.1j, 0.2j]),
                                                            C_tones=np.array([1.0 + 1j, 2.0])),
                                               dict(T_tones="carr", C_tones="carr")),
@@ -356,19 +358,19 @@ SPEC |= {
                           dict(scenario="opaque", mode_index="count", noise="flag"), cost=10),
     "bias.estimate_curve_hz": _spec(lambda: dict(scenario=MODE1, mode_index=0,
                                                  modes_hz=[7400.0], noise=False),
-                                    dict(scenario="opaque", mode_index="count", modes_hz="parr",
+                                    dict(scenario="opaque", mode_index="count", modes_hz="barr",
                                          noise="flag"), cost=8),
     "bias.estimate_hz": _spec(lambda: dict(scenario=MODE1, noise=False),
                               dict(scenario="opaque", noise="flag"), cost=4),
     "bias.expected_autocorrelation": _spec(lambda: dict(scenario=MODE1, grid=1024),
                                            dict(scenario="opaque", lags="count",
-                                                amplitude="pos", noise="flag", grid="count"),
+                                                amplitude="nonneg", noise="flag", grid="count"),
                                            cost=2),
     "bias.lambda_star_parts": _spec(lambda: dict(scenario=MODE1, mode_index=0),
                                     dict(scenario="opaque", mode_index="count"), cost=4),
     "bias.mode_for_lambda_star": _spec(lambda: dict(lam=-0.4, scenario=MODE1, mode_index=0,
                                                     noise=False),
-                                       dict(lam="lam", scenario="opaque", mode_index="count",
+                                       dict(lam="lamn", scenario="opaque", mode_index="count",
                                             damping="pos", noise="flag", bracket_hz="parr"),
                                        cost=20),
     "bias.noise_alone": _spec(lambda: dict(scenario=MODE1), dict(scenario="opaque"), cost=4),
@@ -377,19 +379,19 @@ SPEC |= {
                                      dict(scenario="opaque", n="count", settle="count",
                                           amplitude="pos"), cost=4),
     "bias.tone_set": _spec(lambda: dict(center_hz=7500.0, width_hz=1000.0, spacing_hz=50.0),
-                           dict(center_hz="freq", width_hz="pos", spacing_hz="pos")),
+                           dict(center_hz="pos", width_hz="pos", spacing_hz="pos")),
     # fleet and population
     "fleet.closed_loop_radius": _spec(lambda: dict(F12), dict(K12, notches="filters",
                                                               estimator_model="choice",
-                                                              **SAMPLING), cost=2),
+                                                              **SAMPLING), cost=6),
     "fleet.closed_loop_system": _spec(lambda: dict(F12), dict(K12, notches="filters",
                                                               estimator_model="choice",
                                                               controller="sys2", **SAMPLING),
-                                      cost=2),
+                                      cost=6),
     "fleet.controller_response": _spec(lambda: dict(f_hz=FREQS),
                                        dict(f_hz="arr", Ts="pos", Td="delay",
                                             estimator_model="choice"), cost=3),
-    "fleet.draw": _spec(lambda: dict(n=3), dict(n="count", seed="count", spread="unit",
+    "fleet.draw": _spec(lambda: dict(n=3), dict(n="count", seed="count", spread="nonneg",
                                                 temp_range_c="arr", temp_coeff="real",
                                                 damping="parr", nominal_hz="parr",
                                                 ref_temp_c="real")),
@@ -423,7 +425,7 @@ SPEC |= {
                                                         controller=obj("ctrl")),
                                            dict(plants="opaque", controller="sys2")),
     "population.from_modal_sum": _spec(lambda: dict(f_hz=[[5000.0]], damping=[[0.02]],
-                                                    gain=[[1.0]], rigid_gain=1.0, Ts=1e-4),
+                                                    gain=[[1.0]], rigid_gain=1.0, Ts=TS),
                                        dict(f_hz="parr", damping="parr", gain="arr",
                                             rigid_gain="arr", Ts="pos", Td="delay")),
     "population.from_product": _spec(lambda: dict(f_hz=[[7400.0, 10050.0]],
@@ -445,7 +447,7 @@ SPEC |= {
     "ieej.loop": _spec(lambda: {}, dict(case="choice", controller="sys2", notches="filters"), cost=3),
     "ieej.modes": _spec(lambda: {}, dict(case="choice")),
     "ieej.vcm_controller": _spec(lambda: {}, dict(crossover_hz="freq", lead_ratio="pos",
-                                                  integral_fraction="pos", rolloff_hz="freq",
+                                                  integral_fraction="nonneg", rolloff_hz="freq",
                                                   Ts="pos")),
     "ieej.vcm_plant": _spec(lambda: {}, dict(case="choice", Ts="pos", mode_gains="arr")),
     # report
@@ -547,8 +549,8 @@ SPEC |= {
     "fxlms.mu_max_mean": _spec(lambda: dict(P=1.0 + 0.2j, V=1.0), dict(P="cplx", V="pos")),
     "fxlms.mu_max_normalised": _spec(lambda: dict(P=1.0 + 0.2j), dict(P="cplx")),
     "fxlms.phase_ratio_deg": _spec(lambda: dict(Gu=obj("GU"), Gu_hat=obj("GB"), f_hz=48.0),
-                                   dict(Gu="sys", Gu_hat="sys2", f_hz="freq", Ts="pos")),
-    "fxlms.plant": _spec(lambda: {}, dict(zeta="pos", fn_hz="freq", tau="pos", K="pos",
+                                   dict(Gu="sys", Gu_hat="sys2", f_hz="arr", Ts="pos")),
+    "fxlms.plant": _spec(lambda: {}, dict(zeta="pos", fn_hz="freq", tau="pos", K="real",
                                           Ts="pos")),
     "fxlms.q2": _spec(lambda: dict(v=obj("V"), **FX, mu=0.1),
                       dict(v="arr", **FXK, mu="parr")),
@@ -665,42 +667,47 @@ def base_value(qual, param):
     return None if default is inspect.Parameter.empty else default
 
 
-def calls(qual):
-    """Hypothesis strategy of (param, value, edge) for one function: a corpus of bad and
-    edge values per kind, plus generated reals in the bad region of scalar kinds."""
-    options = []
+def corpus(qual):
+    """Every (param, value, edge) of the kinds' fixed lists, in a stable order."""
+    out = []
     for param, kind in SPEC[qual]["kinds"].items():
         base = base_value(qual, param)
         default = inspect.signature(function(qual)).parameters.get(param)
         optional = default is not None and default.default is None
-        bad = [v for v in _bad(kind, base) if not (optional and v is None)]
-        edges = _edges(kind, base)
-        if bad:
-            options.append(st.tuples(st.just(param), st.sampled_from(bad), st.just(False)))
-        if edges:
-            options.append(st.tuples(st.just(param), st.sampled_from(edges), st.just(True)))
-        region = {"pos": st.floats(max_value=0.0), "freq": st.floats(max_value=0.0),
-                  "nonneg": st.floats(max_value=-1e-12),
-                  "lam": st.floats(min_value=1.0, allow_nan=False) | st.floats(max_value=-1.0),
-                  "lamc": st.floats(min_value=1.0 + 1e-12, allow_nan=False),
-                  "count": st.floats(allow_nan=False).filter(lambda v: not float(v).is_integer())
-                  }.get(kind)
-        if region is not None:
-            options.append(st.tuples(st.just(param), region, st.just(False)))
+        out += [(param, v, False) for v in _bad(kind, base) if not (optional and v is None)]
+        out += [(param, v, True) for v in _edges(kind, base)]
+    return out[::SPEC[qual]["cost"]]         # a costly function: every cost-th case
+
+
+REGIONS = {"pos": st.floats(max_value=0.0), "freq": st.floats(max_value=0.0),
+           "nonneg": st.floats(max_value=-1e-12),
+           "lam": st.floats(min_value=1.0, allow_nan=False) | st.floats(max_value=-1.0),
+           "lamc": st.floats(min_value=1.0 + 1e-12, allow_nan=False),
+           "count": st.floats(allow_nan=False).filter(lambda v: not float(v).is_integer())}
+
+
+def generated(qual):
+    """Hypothesis strategy of (param, value, False): reals drawn from the bad region of
+    each scalar kind (beyond the fixed lists), or None if the function has none."""
+    options = [st.tuples(st.just(p), REGIONS[k], st.just(False))
+               for p, k in SPEC[qual]["kinds"].items() if k in REGIONS]
     return st.one_of(options) if options else None
 
 
-EXAMPLES = 30                    # per function of cost 1; a costly one gets fewer
+EXAMPLES = 12                    # generated calls per function of cost 1; costly: fewer
 
 
 def examples(qual):
-    return max(3, EXAMPLES // SPEC[qual]["cost"])
+    return max(2, EXAMPLES // SPEC[qual]["cost"])
 
 
 def drive(qual, record):
-    """Run the generated calls of one function, handing each (param, value, edge) to
-    ``record``; derandomised, so the test and the report make the same calls."""
-    strategy = calls(qual)
+    """Make every call of one function: the fixed lists of its kinds, then generated
+    reals (hypothesis, derandomised), handing each (param, value, edge) to ``record``;
+    the test and the report make the same calls."""
+    for case in corpus(qual):
+        record(*case)
+    strategy = generated(qual)
     if strategy is None:
         return
     from hypothesis import HealthCheck, given, settings

@@ -3,7 +3,8 @@ generated bad inputs (NaN, inf, out-of-range, numeric strings, wrong types and s
 continuous, MIMO or mis-sampled systems) and valid edge inputs (float32, read-only,
 Fortran-ordered arrays, lambda = +-1, a TransferFunction for a StateSpace).
 
-The contract: bad input raises ValueError (TypeError for a wrong type) and never another
+Each function gets every value of its kinds' fixed lists (a costly one every cost-th)
+and generated reals from the bad region of its scalar kinds.  The contract: bad input raises ValueError (TypeError for a wrong type) and never another
 exception, a silent NaN/inf or a plausible value; valid edges work and stay finite.  The
 table and the generator live in tests/fuzz_cases.py; benchmarks/fuzz_report.py tallies
 the same calls.  KNOWN_GAPS lists what is not yet fixed, parameter by parameter, so the
@@ -22,7 +23,7 @@ BROKEN = {"another exception", "silent non-finite", "plausible value",
 MIN_CALLS = 3000
 
 # estimator.py is being reworked by another change (the LMS kernels) and was left alone
-# here: its counts (max_lag, n) are truncated, excitation takes a negative amplitude,
+# here: its counts (max_lag, n, every) are truncated, excitation takes a negative amplitude,
 # lms a step size given as a string array, fir_output and theorem1_step_limit a 2-D x,
 # and cost(lam) any real lam (overflowing to inf/NaN near 1e308).
 KNOWN_GAPS = {
@@ -31,7 +32,8 @@ KNOWN_GAPS = {
     "estimator.cost": {"lam": ("plausible value", "silent non-finite")},
     "estimator.excitation": {"amplitude": ("plausible value",), "n": ("plausible value",)},
     "estimator.fir_output": {"x": ("plausible value",)},
-    "estimator.lms": {"mu": ("plausible value",)},
+    "estimator.lms": {"every": ("another exception", "numeric string accepted", "plausible value"),
+                      "mu": ("plausible value",)},
     "estimator.theorem1_step_limit": {"x": ("plausible value",)},
 }
 

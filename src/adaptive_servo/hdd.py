@@ -310,7 +310,7 @@ def perturbed_loop(gain=1.0, extra_delay=0.0, modes=DEFAULT_MODES, ctrl=None, no
     gain = positive("gain", gain)
     extra_delay = finite("extra_delay", extra_delay)
     Td = in_range("Td + extra_delay", paper.TD + extra_delay, 0.0, paper.TS, high_open=True)
-    loop = controller() if ctrl is None else ctrl
+    loop = controller() if ctrl is None else ctrl if system("ctrl", ctrl) else None
     for b, a in notches:
         loop = control.series(loop, _notch_system(b, a, paper.TS))
     return control.series(loop, plant(modes, paper.KA * gain, paper.TS, Td))

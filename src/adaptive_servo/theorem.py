@@ -260,7 +260,7 @@ def excursion_threshold(x, mus, lam_star=None, limit=1.0):
     (:func:`ultimate_error`) exceeds ``limit`` (default 1: the estimate has left any
     useful range); NaN when none does."""
     mus = positive_array("mus", mus)
-    if mus.ndim != 1 or np.any(np.diff(mus) <= 0):
+    if mus.ndim != 1 or mus.size == 0 or np.any(np.diff(mus) <= 0):
         raise ValueError(f"mus must be a strictly increasing 1-D grid, got {mus!r}")
     limit = positive("limit", limit)
     if lam_star is not None:

@@ -68,8 +68,9 @@ def fit_candidates(f_hz, H, Ts, f_lo_hz=8.0, fir_orders=range(11), iir_orders=(1
     compensator is chosen.
     """
     f, H = finite_array("f_hz", f_hz, ndim=1), complex_array("H", H, ndim=1)
-    if H.shape != f.shape:
-        raise ValueError(f"H must have the shape of f_hz {f.shape}, got {H.shape}")
+    if H.shape != f.shape or np.any(f <= 0):
+        raise ValueError(f"f_hz must be frequencies > 0 and H of their shape {f.shape}, "
+                         f"got {f_hz!r:.60} and shape {H.shape}")
     sel = f >= in_range("f_lo_hz", f_lo_hz, 0.0, np.inf)
     if sel.sum() < 3:
         raise ValueError(f"f_lo_hz must leave at least 3 points above it, got {f_lo_hz!r}")

@@ -151,8 +151,10 @@ def _first_unstable(unstable, lo, hi, points_per_decade, iterations):
     lo, hi = positive("lo", lo), positive("hi", hi)
     if hi <= lo:
         raise ValueError(f"hi must exceed lo, got lo={lo:g}, hi={hi:g}")
-    if int(points_per_decade) != points_per_decade or points_per_decade < 1:
-        raise ValueError(f"points_per_decade must be an integer >= 1, got {points_per_decade!r}")
+    try:
+        points_per_decade = count("points_per_decade", points_per_decade, 1)
+    except (TypeError, ValueError):
+        raise ValueError(f"points_per_decade must be an integer >= 1, got {points_per_decade!r}") from None
     grid = np.geomspace(lo, hi, max(2, int(np.ceil(np.log10(hi / lo) * points_per_decade)) + 1))
     bad = next((i for i, mu in enumerate(grid) if unstable(mu)), None)
     if bad is None:

@@ -30,7 +30,7 @@ def plant(zeta=paper.FX_ZETA, fn_hz=paper.FX_FN_HZ, tau=paper.FX_TAU, K=None,
     """
     tau = positive("tau", tau)
     K = tau if K is None else finite("K", K)
-    Gu_c = second_order(zeta, fn_hz)
+    Gu_c = second_order(zeta, below_nyquist("fn_hz", fn_hz, positive("Ts", Ts)))
     Gd_c = Gu_c * control.tf([K], [1.0, tau])
     return zoh(Gu_c, Ts), zoh(Gd_c, Ts)
 
@@ -92,7 +92,7 @@ def model_for_ratio(Gu, P, f_hz):
     Lets a study place P anywhere in the complex plane without designing a plant model;
     only the value at the excitation frequency matters for a pure tone.
     """
-    P = finite_complex("P", P, nonzero=True)
+    P, f_hz = finite_complex("P", P, nonzero=True), finite("f_hz", f_hz)    # one tone
     return two_tap(response_hz(Gu, f_hz) / P, f_hz, shared_dt(Gu=Gu))
 
 
