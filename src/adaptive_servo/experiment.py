@@ -135,6 +135,9 @@ def closed_loop_pes(loop, excitation, output_noise=None):
     None) is added to the position before it is read.  Units: those of the loop (the
     paper-1 scenarios scale to DSP counts around it).
     """
+    excitation = finite_array("excitation", excitation, ndim=1)
+    if output_noise is not None:
+        output_noise = finite_array("output_noise", output_noise, ndim=1)
     pes = lti.simulate(_loop(loop).excitation_to_pes(), excitation)
     if output_noise is not None:
         if np.shape(output_noise) != np.shape(excitation):

@@ -127,7 +127,7 @@ def with_notches(controller, notches, n, Ts=None):
     (:func:`adaptive_servo.population.series_with_filters`); ``Ts``, when given, is the
     sampling period the controller must have."""
     if Ts is not None:
-        population._check_controller(controller, Ts)
+        population._check_controller(controller, positive("Ts", Ts))
     n = count("n", n, 1, 10**7)
     for b, a in notches:
         controller = population.series_with_filters(controller, b, a, n)

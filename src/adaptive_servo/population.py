@@ -17,8 +17,8 @@ import control
 import numpy as np
 
 from ._fleet_kernels import modal_rows
-from ._checks import finite_array, in_range, instance, positive
-from .lti import sampling_period, ss_arrays
+from ._checks import finite_array, in_range, instance, positive, system
+from .lti import ss_arrays
 
 
 @dataclass(frozen=True)
@@ -220,7 +220,7 @@ def state_space(plants):
 def _check_controller(controller, Ts):
     """A control system must be discrete at the plants' sampling period."""
     if isinstance(controller, (control.StateSpace, control.TransferFunction)):
-        dt = sampling_period(controller)
+        dt = system("controller", controller)
         if not np.isclose(dt, Ts, rtol=1e-9, atol=0.0):
             raise ValueError(f"controller.dt must equal the plants' Ts = {Ts!r}, got {dt!r}")
 
@@ -229,6 +229,7 @@ def _controller_arrays(controller, n):
     """(A, B, C, D) of a SISO discrete controller, batched to n drives (or passed through
     if already batched: A (n, q, q), B (n, q), C (n, q), D (n,))."""
     if isinstance(controller, (control.StateSpace, control.TransferFunction)):
+        system("controller", controller)
         A, B, C, D = ss_arrays(controller)
         return (np.broadcast_to(A, (n,) + A.shape), np.broadcast_to(B, (n,) + B.shape),
                 np.broadcast_to(C, (n,) + C.shape), np.full(n, D))
@@ -306,6 +307,8 @@ def closed_loop(plant_arrays, controller):
 def spectral_radius(M):
     """Largest eigenvalue modulus of each matrix of a batch (n, m, m)."""
     M = np.asarray(M)
+    if M.dtype.kind not in "biufc":
+        raise TypeError(f"M must be a numeric batch of square matrices, got dtype {M.dtype}")
     if M.ndim != 3 or M.shape[1] != M.shape[2] or not np.isfinite(M).all():
         raise ValueError(f"M must be a finite batch of square matrices (n, m, m), got shape "
                          f"{M.shape}")

@@ -6,7 +6,7 @@ from fractions import Fraction
 import numpy as np
 from numba import njit
 
-from .._checks import count, finite, finite_array, finite_complex, positive, positive_array
+from .._checks import count, finite, finite_array, finite_complex, positive, positive_array, system
 from ..lti import response_hz, shared_dt, ss_arrays
 from .models import _omega_T, two_tap
 from .simulation import _check_timing
@@ -69,6 +69,7 @@ def transition_matrix(Gu, d, v, mu, *, normalised=False, update_sign=-1, update_
         raise ValueError(f"v must have the shape of d {d.shape}, got {v.shape}")
     mu = positive("mu", mu)
     _check_sign(update_sign)
+    system("Gu", Gu)
     _check_timing(Gu, update_first)
     Au, Bu, Cu, Du = ss_arrays(Gu)
     return _transition_kernel(Au, Bu, Cu, Du, d, v, mu, bool(normalised), float(update_sign),

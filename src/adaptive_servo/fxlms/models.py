@@ -93,6 +93,7 @@ def model_for_ratio(Gu, P, f_hz):
     only the value at the excitation frequency matters for a pure tone.
     """
     P, f_hz = finite_complex("P", P, nonzero=True), finite("f_hz", f_hz)    # one tone
+    system("Gu", Gu)
     return two_tap(response_hz(Gu, f_hz) / P, f_hz, shared_dt(Gu=Gu))
 
 
