@@ -143,8 +143,8 @@ SPEC = {
                                      dict(fc_hz="freq", r="unit", Ts="pos")),
     "estimator.cost": _spec(lambda: dict(lam=0.3, R=[1.0, 0.5, 0.1]), dict(lam="lamc", R="arr")),
     "estimator.excitation": _spec(lambda: dict(tones_hz=TONES, Ts=TS, n=50),
-                                  dict(tones_hz="arr", Ts="pos", n="count", amplitude="pos",
-                                       phases="arr")),
+                                  dict(tones_hz="arr", Ts="pos", n="count", phases="arr",
+                                       amplitude="parr")),     # one a, or one a_i per tone
     "estimator.fir_filter": _spec(lambda: dict(lam=0.3), dict(lam="lamc")),
     "estimator.fir_output": _spec(lambda: dict(x=obj("X"), lam=0.3), dict(x="arr", lam="lamc")),
     "estimator.frequency_hz": _spec(lambda: dict(lam=0.3, Ts=TS), dict(lam="lamc", Ts="pos")),

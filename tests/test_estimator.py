@@ -207,6 +207,30 @@ def test_lms_out_argument_is_filled_and_checked(tones_signal):
         est.lms(tones_signal, 1e-4, out=np.empty(5))
 
 
+def test_lms_out_the_kernel_cannot_write_is_rejected(tones_signal):
+    """Read-only, strided, overlapping or unused out: rejected before the kernel runs,
+    and a rejected out is left as it was."""
+    n = tones_signal.size
+    ro = np.zeros(n)
+    ro.flags.writeable = False
+    strided = np.zeros(2 * n)[::2]
+    x2 = np.vstack([tones_signal, tones_signal])
+    cases = [(ro, {}, "out must be writeable"),
+             (strided, {}, "out must be a C-contiguous"),
+             (np.zeros(n, np.float32), {}, "out must be a C-contiguous float64"),
+             (np.zeros(n), dict(final_only=True), "out must be None when final_only")]
+    for out, extra, fragment in cases:
+        with pytest.raises(ValueError, match=fragment):
+            est.lms(tones_signal, 1e-4, out=out, **extra)
+        assert not out.any()
+    with pytest.raises(ValueError, match="out must not share memory with x"):
+        est.lms(x2, 1e-4, out=x2)
+    with pytest.raises(TypeError, match="out must be a numpy array"):
+        est.lms(tones_signal, 1e-4, out=[0.0] * n)
+    with pytest.raises(TypeError, match="final_only must be True or False"):
+        est.lms(tones_signal, 1e-4, final_only="yes")
+
+
 @pytest.mark.parametrize("layout", ["single", "rows", "interleaved"])
 @pytest.mark.parametrize("where", [0, 1, 5, -2, -1])
 def test_non_finite_sample_anywhere_is_rejected(layout, where):

@@ -22,20 +22,9 @@ BROKEN = {"another exception", "silent non-finite", "plausible value",
           "numeric string accepted", "edge failed"}
 MIN_CALLS = 3000
 
-# estimator.py is being reworked by another change (the LMS kernels) and was left alone
-# here: its counts (max_lag, n, every) are truncated, excitation takes a negative amplitude,
-# lms a step size given as a string array, fir_output and theorem1_step_limit a 2-D x,
-# and cost(lam) any real lam (overflowing to inf/NaN near 1e308).
-KNOWN_GAPS = {
-    "estimator.autocorrelation": {"max_lag": ("another exception", "numeric string accepted",
-                                              "plausible value")},
-    "estimator.cost": {"lam": ("plausible value", "silent non-finite")},
-    "estimator.excitation": {"amplitude": ("plausible value",), "n": ("plausible value",)},
-    "estimator.fir_output": {"x": ("plausible value",)},
-    "estimator.lms": {"every": ("another exception", "numeric string accepted", "plausible value"),
-                      "mu": ("plausible value",)},
-    "estimator.theorem1_step_limit": {"x": ("plausible value",)},
-}
+# what is not yet fixed, {"module.function": {"param": (rows, ...)}}: empty since
+# estimator.py's counts, amplitude, step size, records and lambda range are checked
+KNOWN_GAPS = {}
 
 
 # modules being written in concurrent changes: their authors add their fuzz entries

@@ -16,7 +16,21 @@ from llvmlite import ir
 from numba import njit, types
 from numba.extending import intrinsic
 
-from ._checks import StepSizeWarning, below_nyquist, finite_array, in_range, positive
+from ._checks import (StepSizeWarning, below_nyquist, count, finite_array, in_range,
+                      positive, positive_array)
+
+
+def _record(name, x):
+    """One finite record of at least 3 samples (the filter (13) needs x_k, x_{k-1}, x_{k-2})."""
+    x = finite_array(name, x, ndim=1)
+    if x.size < 3:
+        raise ValueError(f"{name} must hold at least 3 samples, got {x.size}")
+    return x
+
+
+def _span(values):
+    """A short description of an array argument for an error message."""
+    return f"{values!r}" if np.ndim(values) == 0 else f"values from {values.min():g} to {values.max():g}"
 
 
 # --- excitation and filters ---------------------------------------------------------
@@ -24,20 +38,22 @@ from ._checks import StepSizeWarning, below_nyquist, finite_array, in_range, pos
 def excitation(tones_hz, Ts, n, amplitude=1.0, phases=None):
     """Multi-tone excitation, eq. (10): sum_i a_i cos(2 pi f_i Ts k + phase_i).
 
-    ``tones_hz`` below Nyquist, ``n`` samples, ``phases`` in rad (default zero, as in
-    (63)/(66)); ``amplitude`` is one a for every tone (the paper's unit tones) or one
-    a_i per tone (a sum of tones as the band-passed PES carries them, (11)).  Returns
-    an array of shape (n,).
+    ``tones_hz`` below Nyquist, ``n >= 1`` samples (an integer), ``phases`` in rad
+    (default zero, as in (63)/(66)); ``amplitude`` > 0 is one a for every tone (the
+    paper's unit tones) or one a_i per tone (a sum of tones as the band-passed PES
+    carries them, (11)); a sign belongs in the phase.  Returns an array of shape (n,).
     """
     Ts = positive("Ts", Ts)
     tones = np.atleast_1d(finite_array("tones_hz", tones_hz, ndim=1))
     for i, f in enumerate(tones):
         below_nyquist(f"tones_hz[{i}]", f, Ts)
-    n = int(positive("n", n))
+    n = count("n", n, 1)
     phases = np.zeros_like(tones) if phases is None else finite_array("phases", phases, ndim=1)
     if phases.shape != tones.shape:
         raise ValueError(f"phases must have the shape of tones_hz {tones.shape}, got {phases.shape}")
-    amplitude = finite_array("amplitude", amplitude, ndim=(0, 1))
+    amplitude = positive_array("amplitude", amplitude)
+    if amplitude.ndim > 1:
+        raise ValueError(f"amplitude must be a scalar or 1-D, got shape {amplitude.shape}")
     if amplitude.ndim == 1 and amplitude.shape != tones.shape:
         raise ValueError(f"amplitude must be a scalar or have the shape of tones_hz {tones.shape}, "
                          f"got {amplitude.shape}")
@@ -81,8 +97,11 @@ def fir_filter(lam):
 
 
 def fir_output(x, lam):
-    """y_k = x_k - 2 lam x_{k-1} + x_{k-2}, eq. (13), for k >= 2 (length n - 2)."""
-    x = finite_array("x", x, ndim=(1, 2))
+    """y_k = x_k - 2 lam x_{k-1} + x_{k-2}, eq. (13), for k >= 2 (length n - 2).
+
+    ``x`` is one record, shape (n,) with n >= 3; ``lam`` in [-1, 1].
+    """
+    x = _record("x", x)
     lam = in_range("lam", lam, -1.0, 1.0)
     return x[..., 2:] - 2 * lam * x[..., 1:-1] + x[..., :-2]
 
@@ -107,14 +126,22 @@ def autocorrelation(x, max_lag=2):
     """Biased sample autocorrelation R(l) = (1/n) sum_k x_k x_{k-l}, l = 0..max_lag (19)."""
     x = finite_array("x", x, ndim=1)
     n = x.size
-    if not 0 <= int(max_lag) < n:
-        raise ValueError(f"max_lag must be an integer in [0, {n - 1}], got {max_lag!r}")
-    return np.array([np.dot(x[l:], x[:n - l]) / n for l in range(int(max_lag) + 1)])
+    if n == 0:
+        raise ValueError("x must hold at least one sample, got an empty array")
+    max_lag = count("max_lag", max_lag, 0, n - 1)
+    return np.array([np.dot(x[l:], x[:n - l]) / n for l in range(max_lag + 1)])
 
 
 def cost(lam, R):
-    """J(lambda) = 4 lam^2 R(0) - 8 lam R(1) + 2 R(0) + 2 R(2), eq. (20)."""
+    """J(lambda) = 4 lam^2 R(0) - 8 lam R(1) + 2 R(0) + 2 R(2), eq. (20).
+
+    ``lam`` (a scalar or 1-D grid) must lie in [-1, 1], the range of the filter
+    coefficient cos(w Ts) (22) and of every chapter's grid; beyond it J has no meaning
+    for the filter and grows as lam^2 up to overflow.
+    """
     lam = finite_array("lam", lam, ndim=(0, 1))
+    if np.any(np.abs(lam) > 1):
+        raise ValueError(f"lam must lie in [-1, 1], got {_span(lam)}")
     R = finite_array("R", R, ndim=1)
     if R.size < 3:
         raise ValueError(f"R must hold R(0), R(1), R(2), got {R.size} values")
@@ -272,12 +299,37 @@ def _lms_interleaved(xt, mu, lam0, every, out, final):
 
 
 def theorem1_step_limit(x):
-    """1/gamma with gamma = max abs(x_k)^2, eq. (35): Theorem 1 needs 0 < mu < 1/gamma (38)."""
-    x = finite_array("x", x, ndim=(1, 2))
+    """1/gamma with gamma = max abs(x_k)^2, eq. (35): Theorem 1 needs 0 < mu < 1/gamma (38).
+
+    ``x`` is one record, shape (n,) with n >= 3 (the recursion's shortest input).
+    """
+    x = _record("x", x)
     peak = np.max(x * x)
     if peak == 0:
         raise ValueError("x must not be identically zero (gamma = 0)")
+    if not np.isfinite(peak):
+        raise ValueError(f"x must satisfy max x^2 < {np.finfo(float).max:.3g}, got max "
+                         f"abs(x) = {np.max(np.abs(x)):.3g}")
     return 1.0 / peak
+
+
+def _checked_out(out, want, interleaved, x):
+    """``out`` as the kernels write it: float64 of shape ``want``, writeable, contiguous
+    in the kernel's order and not overlapping the input (the interleaved kernel reads
+    samples k-1 and k-2 after storing lambda at k-1)."""
+    if not isinstance(out, np.ndarray):
+        raise TypeError(f"out must be a numpy array or None, got {type(out).__name__}")
+    kind = "an F" if interleaved else "a C"
+    layout_ok = out.flags.f_contiguous if interleaved else out.flags.c_contiguous
+    if out.shape != want or out.dtype != np.float64 or not layout_ok:
+        raise ValueError(f"out must be {kind}-contiguous float64 array of shape {want}, "
+                         f"got {out.dtype} {out.shape}"
+                         + ("" if layout_ok else " in the other memory order"))
+    if not out.flags.writeable:
+        raise ValueError("out must be writeable, got a read-only array")
+    if np.may_share_memory(out, x):
+        raise ValueError("out must not share memory with x")
+    return out
 
 
 def lms(x, mu, lam0=0.0, *, every=1, final_only=False, out=None):
@@ -299,13 +351,14 @@ def lms(x, mu, lam0=0.0, *, every=1, final_only=False, out=None):
     lam0 : float in [-1, 1]
         Initial coefficient.
     every : int >= 1
-        Keep every ``every``-th value of the trajectory.
+        Keep every ``every``-th value of the trajectory (an integer: 2.5 is an error).
     final_only : bool
         Return only the final lambda (shape () or (batch,)), allocating nothing else.
     out : array, optional
-        Preallocated float64 array for the trajectory (shape of the result), reused
-        across calls in long studies to avoid allocating it each time; C-contiguous,
-        or F-contiguous when x is a Fortran-ordered batch.
+        Preallocated writeable float64 array for the trajectory (shape of the result),
+        reused across calls in long studies to avoid allocating it each time;
+        C-contiguous, or F-contiguous when x is a Fortran-ordered batch; not
+        overlapping x, and None with ``final_only``.
 
     Returns
     -------
@@ -315,11 +368,16 @@ def lms(x, mu, lam0=0.0, *, every=1, final_only=False, out=None):
         gives a Fortran-ordered result.
     """
     x = finite_array("x", x, ndim=(1, 2), check_finite=False)
+    if np.ndim(mu) != 0 or np.asarray(mu).dtype.kind not in "biuf":
+        # float() would take a 0-d string array or a 1-element list as a step size
+        raise TypeError(f"mu must be one real number, got {mu!r:.60}")
     mu = positive("mu", mu)
     lam0 = in_range("lam0", lam0, -1.0, 1.0)
-    every = int(every)
-    if every < 1:
-        raise ValueError(f"every must be an integer >= 1, got {every!r}")
+    every = count("every", every, 1)
+    if not isinstance(final_only, (bool, np.bool_)):
+        raise TypeError(f"final_only must be True or False, got {final_only!r:.60}")
+    if out is not None and final_only:
+        raise ValueError("out must be None when final_only is True (nothing is stored in it)")
     if x.shape[-1] < 3:
         raise ValueError(f"x must hold at least 3 samples along its last axis, got {x.shape}")
     interleaved = x.ndim == 2 and x.flags.f_contiguous and not x.flags.c_contiguous
@@ -330,12 +388,7 @@ def lms(x, mu, lam0=0.0, *, every=1, final_only=False, out=None):
     if out is None or final_only:
         out = np.empty((batch, n_out), order=order)
     else:
-        want = (batch, n_out) if x.ndim == 2 else (n_out,)
-        layout_ok = out.flags.f_contiguous if interleaved else out.flags.c_contiguous
-        if out.shape != want or out.dtype != np.float64 or not layout_ok:
-            kind = "an F" if interleaved else "a C"
-            raise ValueError(f"out must be {kind}-contiguous float64 array of shape {want}, "
-                             f"got {out.dtype} {out.shape}")
+        out = _checked_out(out, (batch, n_out) if x.ndim == 2 else (n_out,), interleaved, x2)
         out = out.reshape((batch, n_out), order=order)
     final = np.empty(batch)
     if interleaved:
