@@ -17,7 +17,8 @@ import numpy as np
 from hypothesis import strategies as st
 
 from adaptive_servo import (bias, correction, estimator, experiment, fleet, fxlms, hdd,  # noqa: F401
-                            ieej, lti, notch, paper, population, report, theorem, tracking)
+                            ieej, lti, notch, paper, population, rare, report, scale,
+                            theorem, tracking)
 from fuzz_table import NOT_FUZZED, SPEC, TS, obj  # noqa: F401 - re-exported for the test
 
 NAN, INF = float("nan"), float("inf")

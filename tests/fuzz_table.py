@@ -362,6 +362,10 @@ from fuzz_table_fxlms import FXLMS  # noqa: E402 - it uses obj and _spec from he
 
 SPEC |= FXLMS
 
+from fuzz_table_rare import NOT_FUZZED_RARE, RARE  # noqa: E402 - it uses obj and _spec too
+
+SPEC |= RARE
+
 # presentation only, and plotting.py belongs to another engineer's work
 NOT_FUZZED = {
     "plotting.use_book_style": "presentation only",
@@ -370,3 +374,5 @@ NOT_FUZZED = {
     "plotting.mark_frequency": "presentation only",
     "plotting.class_map": "presentation only",
 }
+
+NOT_FUZZED |= NOT_FUZZED_RARE

@@ -27,12 +27,8 @@ MIN_CALLS = 3000
 KNOWN_GAPS = {}
 
 
-# modules being written in concurrent changes: their authors add their fuzz entries
-NOT_YET_IN_THE_TABLE = {"rare", "scale"}
-
-
 def test_every_public_function_has_a_parameter_kind_table():
-    public = {q for q in _public_functions() if q.split(".")[0] not in NOT_YET_IN_THE_TABLE}
+    public = set(_public_functions())
     missing = sorted(public - set(fc.SPEC) - set(fc.NOT_FUZZED))
     assert not missing, f"public functions without a fuzz entry in fuzz_cases.SPEC: {missing}"
     assert not sorted(set(fc.SPEC) - public), "SPEC names functions that no longer exist"

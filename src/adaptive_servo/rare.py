@@ -23,8 +23,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.special import ndtr, ndtri
 
-from . import estimator, experiment, fleet, hdd, paper
-from ._checks import finite, finite_array, in_range, positive
+from . import estimator, experiment, fleet, hdd, paper, population
+from ._checks import count, finite, finite_array, in_range, instance, positive, system
 
 DIMS = ("m1", "m2", "ln_xi1", "ln_xi2", "temp_c")
 MAX_DAMPING = 0.5     # a damping above this is no lightly damped mode: outside p
@@ -71,7 +71,7 @@ class Population:
 
     def sample(self, n, rng):
         """``n`` points x (n, 5) drawn from p with the numpy Generator ``rng``."""
-        n = int(in_range("n", n, 1, 10**8))
+        n = count("n", n, 1, 10**8)
         s = self.spread / self.screen
         # inverse-CDF draws of the truncated normal: no rejection loop, fixed stream use
         lo = ndtr(-1 / s)
@@ -151,7 +151,7 @@ class Mixture:
 
     def sample(self, n, rng):
         """``n`` points (n, 5): the component of each draw first, then the points."""
-        n = int(in_range("n", n, 1, 10**8))
+        n = count("n", n, 1, 10**8)
         counts = rng.multinomial(n, np.concatenate([self.alphas, self.betas]))
         j = len(self.populations)
         parts = [p.sample(c, rng) for p, c in zip(self.populations, counts[:j]) if c]
@@ -181,10 +181,25 @@ class Mixture:
         return np.exp(p.log_pdf_m(x) - self.log_pdf_m(x))
 
 
+def _flags(name, fail, n):
+    """Failure flags of n points: booleans, or numbers that are all 0 or 1 (a NaN or 0.3
+    is no flag, and casting it to bool would count it as a failure)."""
+    arr = np.asarray(fail)
+    if arr.dtype.kind not in "biuf":
+        raise TypeError(f"{name} must be an array of booleans, got dtype {arr.dtype}")
+    if arr.shape != (n,):
+        raise ValueError(f"{name} must have shape ({n},), got {arr.shape}")
+    if arr.dtype.kind != "b" and not np.all((arr == 0) | (arr == 1)):
+        raise ValueError(f"{name} must hold booleans (or 0 and 1 only), got {fail!r:.60}")
+    return arr.astype(bool)
+
+
 def widened(pop, factor=3.0, alpha=0.2):
     """A pilot proposal: alpha p plus a Gaussian in (m1, m2) ``factor`` times wider than
-    p's, centred on the nominal modes."""
+    p's, centred on the nominal modes; ``alpha`` in [0, 1]."""
+    instance("pop", pop, Population)
     factor = in_range("factor", factor, 1.0, 10.0)
+    alpha = in_range("alpha", alpha, 0.0, 1.0)
     cov = np.eye(2) * (factor * pop.spread) ** 2
     return Mixture((pop,), (alpha,), np.zeros((1, 2)), cov[None], np.array([1 - alpha]))
 
@@ -198,11 +213,14 @@ def cross_entropy_fit(x, w, fail, floor_sd):
     so a pilot with few failures cannot collapse the proposal."""
     x = finite_array("x", x, ndim=2)
     w = finite_array("w", w, ndim=1)
-    fail = np.asarray(fail, bool)
     floor = finite_array("floor_sd", floor_sd, ndim=1)
-    if w.shape != (x.shape[0],) or fail.shape != w.shape or floor.shape != (2,):
+    if w.shape != (x.shape[0],) or np.shape(fail) != w.shape or floor.shape != (2,):
         raise ValueError(f"w and fail must have shape ({x.shape[0]},), floor_sd (2,); got "
-                         f"{w.shape}, {fail.shape}, {floor.shape}")
+                         f"{w.shape}, {np.shape(fail)}, {floor.shape}")
+    fail = _flags("fail", fail, x.shape[0])
+    if np.any(w < 0) or np.any(floor < 0):
+        raise ValueError(f"w and floor_sd must be >= 0, got w from {w.min():g}, floor_sd "
+                         f"{floor!r}")
     v = w * fail
     if np.count_nonzero(v) < 2:
         raise ValueError(f"fail must mark at least 2 points of positive weight, got "
@@ -238,11 +256,13 @@ def estimate(w, fail, alpha=None, z=1.96):
     With no failure the interval is [0, 3/(alpha n)]: every weight of a defensive
     mixture is at most 1/alpha, and no failure in n draws bounds q(F) by 3/n (95 %)."""
     w = finite_array("w", w, ndim=1)
-    fail = np.asarray(fail, bool)
-    if fail.shape != w.shape or np.any(w < 0):
+    if np.shape(fail) != w.shape or np.any(w < 0):
         raise ValueError(f"fail must have the shape of w {w.shape} and w must be >= 0, got "
-                         f"{fail.shape}")
+                         f"{np.shape(fail)}")
+    fail = _flags("fail", fail, w.size)
     z = positive("z", z)
+    # checked even when it is not needed, so a bad alpha never passes unnoticed
+    a = 1.0 if alpha is None else in_range("alpha", alpha, 0.0, 1.0, low_open=True)
     n = w.size
     y = w * fail
     rate = float(y.mean())
@@ -250,7 +270,6 @@ def estimate(w, fail, alpha=None, z=1.96):
     hits = int(fail.sum())
     ess = float(y.sum() ** 2 / np.sum(y**2)) if hits else 0.0
     if hits == 0:
-        a = 1.0 if alpha is None else in_range("alpha", alpha, 0.0, 1.0, low_open=True)
         return Estimate(0.0, 0.0, 0.0, 3.0 / (a * n), n, 0, 0.0, 0.0)
     n_mc = rate * (1 - rate) / se**2 if se > 0 else np.inf
     return Estimate(rate, se, max(rate - z * se, 0.0), rate + z * se, n, hits, ess, n_mc)
@@ -261,6 +280,9 @@ def paper1_strategies(plants, controller=None):
     no notch; fixed xi = 0.3 and wide xi = 1 notches at the nominal modes; the adaptive
     notch (61) from the paper's lambda* and from the corrected estimator (both from the
     noise-free tone experiments (63)-(68), :func:`adaptive_servo.fleet.tone_estimates`)."""
+    instance("plants", plants, population.ModalPlants)
+    if controller is not None:
+        system("controller", controller, plants.Ts)
     C0 = hdd.controller() if controller is None else controller
     n, Ts = len(plants), plants.Ts
     lam1, pk1, _ = fleet.tone_estimates(plants, C0, paper.TONES_MODE1_HZ, experiment.MODE1.bpf)
@@ -285,9 +307,15 @@ def failures(pop, x, f_hz, controller=None, gm_min_db=3.0, pm_min_deg=30.0, chun
     :func:`adaptive_servo.fleet.margin_loss`).  Points outside the population's support
     (weight 0) are not evaluated and count as no failure: they stay in the sample, so an
     estimator's mean is still over every draw of the proposal."""
+    instance("pop", pop, Population)
     x = finite_array("x", x, ndim=2)
     if x.shape[1] != len(DIMS):
         raise ValueError(f"x must have shape (n, {len(DIMS)}), got {x.shape}")
+    # the thresholds are checked by fleet.margin_loss, but only after the evaluation
+    in_range("gm_min_db", gm_min_db, 0.0, np.inf)
+    in_range("pm_min_deg", pm_min_deg, 0.0, 90.0)
+    if controller is not None:
+        system("controller", controller, paper.TS)      # Population.fleet's drives' rate
     inside = np.isfinite(pop.log_pdf_m(x))
     C0 = hdd.controller() if controller is None else controller
     out = {}
@@ -309,7 +337,8 @@ def proposal_from_pilot(pilot, x, flags, populations, alpha=0.1, max_rate=0.05, 
                         floor=1.0):
     """The next proposal after one cross-entropy step: a Gaussian (:func:`cross_entropy_fit`)
     for every (strategy, event, population) whose failures the sample saw at least
-    ``min_hits`` times and estimated below ``max_rate`` (a common event needs no help),
+    ``min_hits`` (>= 2, what a fit needs) times and estimated below ``max_rate`` in
+    (0, 1] (a common event needs no help),
     in equal shares, plus a defensive share ``alpha`` of every population, which bounds
     each population's weights by 1/alpha.  ``floor``: the Gaussians' standard deviations
     are at least ``floor`` times the population's spread; the drives' failure regions
@@ -319,7 +348,18 @@ def proposal_from_pilot(pilot, x, flags, populations, alpha=0.1, max_rate=0.05, 
 
     ``pilot``: the proposal that drew ``x``; ``flags``: :func:`failures` of ``x``.
     Returns (Mixture, list of the (strategy, event, population index) fitted)."""
+    instance("pilot", pilot, Mixture)
+    x = finite_array("x", x, ndim=2)
+    if isinstance(populations, (str, bytes)) or not np.iterable(populations):
+        raise TypeError(f"populations must be a sequence of rare.Population, got "
+                        f"{populations!r:.60}")
     populations = tuple(populations)
+    for i, pop in enumerate(populations):
+        instance(f"populations[{i}]", pop, Population)
+    flags = _pilot_flags(flags, x.shape[0])
+    max_rate = in_range("max_rate", max_rate, 0.0, 1.0, low_open=True)
+    min_hits = count("min_hits", min_hits, 2)       # cross_entropy_fit needs 2
+    floor = in_range("floor", floor, 0.0, np.inf)
     fits, labels = [], []
     for name, events in flags.items():
         for event, fail in events.items():
@@ -338,12 +378,23 @@ def proposal_from_pilot(pilot, x, flags, populations, alpha=0.1, max_rate=0.05, 
                    np.full(k, (1 - a * len(populations)) / k)), labels
 
 
+def _pilot_flags(flags, n):
+    """{strategy: {event: flags (n,)}} as :func:`failures` returns it, checked."""
+    if not isinstance(flags, dict) or not all(isinstance(e, dict) for e in flags.values()):
+        raise TypeError(f"flags must be {{strategy: {{event: flags}}}} as rare.failures "
+                        f"returns, got {flags!r:.60}")
+    return {name: {e: _flags(f"flags[{name!r}][{e!r}]", f, n) for e, f in events.items()}
+            for name, events in flags.items()}
+
+
 def grid_hz(n_low=60, n_high=240, Ts=paper.TS):
     """Frequency grid of the margins [Hz]: ``n_low`` log-spaced points from 100 Hz to
     4 kHz (the crossover), ``n_high`` linear ones from 4 kHz to Nyquist (the modes).
     The study_fleet chapter uses 300 and 1200; the ppm study checks that the coarse
     default gives the same verdicts on a sample."""
-    n_low = int(in_range("n_low", n_low, 10, 10**5))
-    n_high = int(in_range("n_high", n_high, 10, 10**5))
+    n_low = count("n_low", n_low, 10, 10**5)
+    n_high = count("n_high", n_high, 10, 10**5)
+    # the linear part runs from 4 kHz up to Nyquist
+    Ts = in_range("Ts", Ts, 0.0, 0.4999 / 4000, low_open=True, high_open=True)
     return np.concatenate([np.geomspace(100, 4000, n_low),
                            np.linspace(4000, 0.4999 / Ts, n_high + 1)[1:]])

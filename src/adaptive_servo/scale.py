@@ -21,7 +21,7 @@ import time
 import numpy as np
 
 from . import rare
-from ._checks import in_range
+from ._checks import count, instance
 
 
 def _columns():
@@ -35,9 +35,9 @@ COLUMNS = _columns()
 
 
 def _plan(n, chunk, seed):
-    n = int(in_range("n", n, 1, 10**10))
-    chunk = int(in_range("chunk", chunk, 1, 10**6))
-    seed = int(in_range("seed", seed, 0, 2**63 - 1))
+    n = count("n", n, 1, 10**10)
+    chunk = count("chunk", chunk, 1, 10**6)
+    seed = count("seed", seed, 0, 2**63 - 1)
     sizes = [min(chunk, n - lo) for lo in range(0, n, chunk)]
     return sizes, np.random.SeedSequence(seed).spawn(len(sizes))
 
@@ -45,6 +45,10 @@ def _plan(n, chunk, seed):
 def chunk_flags(pop, size, seed_seq, f_hz):
     """Failure flags (size, len(COLUMNS)) of one chunk: ``size`` drives of ``pop`` drawn
     with a generator seeded by ``seed_seq`` (a numpy SeedSequence)."""
+    instance("pop", pop, rare.Population)
+    size = count("size", size, 1, 10**8)
+    # default_rng(None) would draw fresh entropy: a chunk no one could repeat
+    instance("seed_seq", seed_seq, np.random.SeedSequence)
     x = pop.sample(size, np.random.default_rng(seed_seq))
     res = rare.failures(pop, x, f_hz)
     return np.column_stack([res[s][e] for s, e in COLUMNS])
@@ -59,6 +63,16 @@ def _report(done, total, t0, out=sys.stderr):
     out.flush()
     if done == total:
         out.write("\n")
+
+
+def _checked(pop, client, progress):
+    """The arguments flags and counts share, checked before any work or import."""
+    instance("pop", pop, rare.Population)
+    if client is not None and not callable(getattr(client, "compute", None)):
+        raise TypeError(f"client must be None or a dask.distributed Client, got "
+                        f"{type(client).__name__}")
+    if not isinstance(progress, (bool, np.bool_)):
+        raise TypeError(f"progress must be True or False, got {progress!r:.60}")
 
 
 def _blocks(pop, n, seed, chunk, f_hz):
@@ -83,6 +97,7 @@ def flags(pop, n, seed=0, chunk=1000, f_hz=None, client=None, progress=False):
     """Failure flags (n, len(COLUMNS)) of ``n`` drives: in this process without
     ``client``, else as a dask.array computed on the dask.distributed ``client``.
     Identical either way for the same (n, seed, chunk)."""
+    _checked(pop, client, progress)
     f = rare.grid_hz() if f_hz is None else f_hz
     if client is None:
         sizes, seqs = _plan(n, chunk, seed)
@@ -103,6 +118,9 @@ def counts(pop, n, seed=0, chunk=10_000, f_hz=None, client=None, progress=False,
     given, is called as on_chunk(drives_done, counts_so_far) whenever a chunk is in; the
     chunks are independent draws, so the chunks done at any moment are a fleet too
     (the command line writes its record there, so a stopped run keeps what it did)."""
+    _checked(pop, client, progress)
+    if on_chunk is not None and not callable(on_chunk):
+        raise TypeError(f"on_chunk must be None or callable, got {type(on_chunk).__name__}")
     f = rare.grid_hz() if f_hz is None else f_hz
     total, done, t0 = np.zeros(len(COLUMNS), int), 0, time.perf_counter()
     sizes, seqs = _plan(n, chunk, seed)
@@ -131,7 +149,9 @@ def local_client(workers=2, processes=True):
     (numpy's own threads limited to one, so workers do not compete): separate processes,
     or with ``processes=False`` threads of this process (starts in a fraction of the
     time, which a unit test wants; the results are the same)."""
-    workers = int(in_range("workers", workers, 1, 256))
+    workers = count("workers", workers, 1, 256)
+    if not isinstance(processes, (bool, np.bool_)):
+        raise TypeError(f"processes must be True or False, got {processes!r:.60}")
     from distributed import Client, LocalCluster
     # a worker process's environment is set by its nanny; threads share this process's
     one = {"env": {k: "1" for k in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS",
