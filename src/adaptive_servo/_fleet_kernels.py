@@ -45,7 +45,6 @@ def loop_rows(PC, f, zpow, b, a, mode_hz, fc, pm, gm, peak):
     n, F = PC.shape
     nq, K = b.shape[0], zpow.shape[1]
     L = np.empty(F, np.complex128)
-    mag = np.empty(F)
     for i in range(n):
         for j in range(F):
             v = PC[i, j]
@@ -57,25 +56,27 @@ def loop_rows(PC, f, zpow, b, a, mode_hz, fc, pm, gm, peak):
                     den += a[q, i, m] * zpow[j, m]
                 v = v * (num / den)
             L[j] = v
-            mag[j] = math.log(abs(v))
+        # logarithms only where a value is used: |L| > 1 is log|L| > 0, and the
+        # largest |L| gives the largest gain in dB (log is monotone)
         fc[i] = np.nan
         pm[i] = np.nan
         for j in range(F - 1):
-            if mag[j] > 0 and mag[j + 1] <= 0:
-                t = mag[j] / (mag[j] - mag[j + 1])
+            if abs(L[j]) > 1 and abs(L[j + 1]) <= 1:
+                m0, m1 = math.log(abs(L[j])), math.log(abs(L[j + 1]))
+                t = m0 / (m0 - m1)
                 fc[i] = f[j] + t * (f[j + 1] - f[j])
                 Lc = -(L[j] + t * (L[j + 1] - L[j]))
                 pm[i] = math.degrees(math.atan2(Lc.imag, Lc.real))
                 break
-        g = np.inf
+        biggest = -1.0
         for j in range(F - 1):
             if (_sign(-L[j].imag) != _sign(-L[j + 1].imag) and -L[j].real > 0
                     and f[j] > fc[i]):
-                g = min(g, -20 * math.log10(abs(L[j])))
-        gm[i] = g
+                biggest = max(biggest, abs(L[j]))
+        gm[i] = -20 * math.log10(biggest) if biggest >= 0 else np.inf
         for k in range(mode_hz.shape[1]):
-            best = -np.inf
+            biggest = -1.0
             for j in range(F):
                 if abs(f[j] / mode_hz[i, k] - 1) < 0.03:
-                    best = max(best, 20 * math.log10(abs(L[j])))
-            peak[i, k] = best
+                    biggest = max(biggest, abs(L[j]))
+            peak[i, k] = 20 * math.log10(biggest) if biggest >= 0 else -np.inf

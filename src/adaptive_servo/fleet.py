@@ -359,18 +359,32 @@ def evaluate(plants, controller, strategies, f_hz, chunk=1000):
         m = len(part)
         PC = np.ascontiguousarray(C * population.response(part, f))
         for name, pairs in strategies.items():
+            L0, own = PC, []
+            for b, a in pairs:
+                if _shared(b) and _shared(a):   # one notch for all drives: once
+                    L0 = L0 * filter_response(np.reshape(b, (-1, np.shape(b)[-1]))[0],
+                                              np.reshape(a, (-1, np.shape(a)[-1]))[0], f, Ts)
+                else:
+                    own.append((np.broadcast_to(b, (n, np.shape(b)[-1]))[lo:lo + m],
+                                np.broadcast_to(a, (n, np.shape(a)[-1]))[lo:lo + m]))
             pairs = [(np.broadcast_to(b, (n, np.shape(b)[-1]))[lo:lo + m],
                       np.broadcast_to(a, (n, np.shape(a)[-1]))[lo:lo + m]) for b, a in pairs]
             c = cols[name]
             out = [np.empty(m), np.empty(m), np.empty(m), np.empty((m, modes.shape[1]))]
-            loop_rows(PC, f, *_stacked(pairs, m, zinv), np.ascontiguousarray(modes[lo:lo + m]),
-                      *out)
+            loop_rows(np.ascontiguousarray(L0), f, *_stacked(own, m, zinv),
+                      np.ascontiguousarray(modes[lo:lo + m]), *out)
             for key, v in zip(("fc_hz", "pm_deg", "gm_db", "peak_db"), out):
                 c[key].append(v)
             ctrl = with_notches(controller, pairs, m, Ts)
             c["stable"].append(population.closed_loop_radius(part, ctrl) < 1)
     return {name: LoopMetrics(**{k: np.concatenate(v) for k, v in c.items()})
             for name, c in cols.items()}
+
+
+def _shared(x):
+    """A coefficient array that is the same for every drive: 1-D, or broadcast (stride 0)."""
+    x = np.asarray(x)
+    return x.ndim == 1 or x.strides[0] == 0
 
 
 def _stacked(pairs, m, zinv):
