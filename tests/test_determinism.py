@@ -22,6 +22,8 @@ def printed_output(name):
     return texts
 
 
-def test_lms_chapter_is_deterministic():
-    first, second = printed_output("lms_convergence.ipynb"), printed_output("lms_convergence.ipynb")
+def test_stochastic_chapter_is_deterministic():
+    """study_drift draws noise and excitation (seeded) and simulates the LMS tracker; it
+    is the cheapest chapter that does both (lms_convergence took 9 s a run)."""
+    first, second = printed_output("study_drift.ipynb"), printed_output("study_drift.ipynb")
     assert first and first == second
