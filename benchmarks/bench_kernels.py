@@ -109,7 +109,10 @@ def lms_benchmark(rng, mu):
           "best.  C loops\nare gcc -O3 -march=native in the FMA form of the kernels unless "
           "labelled plain form;\nthe floor rows time numpy writing 2*x into a fresh array "
           "(the cost of fresh memory).\nGoal (issue 14): ratio >= 0.8 in the first three "
-          "rows of each block.")
+          "rows of each block, like for like:\nboth sides write into fresh memory, both "
+          "reuse it, or both keep only the last value.\nThe 'extra' rows compare across "
+          "that line (a fresh result pays the operating system's page\nzeroing, which the "
+          "floor row shows numpy itself paying).")
     print(f"  {'case':46s} {'numba':>14s} {'C':>14s}  {'ratio':>5s}")
 
     # --- one long run -------------------------------------------------------------
@@ -128,14 +131,15 @@ def lms_benchmark(rng, mu):
                                       form)
 
     lms_table(f"single run of {n:,} samples", [
-        ("fresh result (C into reused memory)", lambda: estimator.lms(x, mu), c_single(FMA), n),
+        ("fresh result (both into fresh memory)", lambda: estimator.lms(x, mu),
+         c_single(FMA, fresh=True), n),
         ("into out= (both reuse memory)", lambda: estimator.lms(x, mu, out=out_1),
          c_single(FMA), n),
         ("final only (C loop without stores)",
          lambda: estimator.lms(x, mu, final_only=True),
          lambda: lib.lms_final(ptr(x), n, mu, 0.0), n),
-        ("extra: fresh result, C into a fresh array too", lambda: estimator.lms(x, mu),
-         c_single(FMA, fresh=True), n),
+        ("extra: fresh result, C into reused memory", lambda: estimator.lms(x, mu),
+         c_single(FMA), n),
         ("extra: into out=, against the C plain form",
          lambda: estimator.lms(x, mu, out=out_1), c_single(PLAIN), n),
         ("floor: numpy 2*x into a fresh array (not numba)",
@@ -171,14 +175,14 @@ def lms_benchmark(rng, mu):
             ("row-major", xb, lib.lms_rows, xb, out_b, out_r)):
         shape = reused.shape
         lms_table(f"{B} x {nb:,} {layout}", [
-            ("fresh result (C into reused memory)", lambda: estimator.lms(data, mu),
-             c_batch(fn, arr, reused), B * nb),
+            ("fresh result (both into fresh memory)", lambda: estimator.lms(data, mu),
+             c_batch(fn, arr, lambda: np.empty(shape)), B * nb),
             ("into out= (both reuse memory)", lambda: estimator.lms(data, mu, out=out),
              c_batch(fn, arr, reused), B * nb),
             ("final only (C loop without stores)",
              lambda: estimator.lms(data, mu, final_only=True), c_batch(fn, arr, None), B * nb),
-            ("extra: fresh result, C into a fresh array too", lambda: estimator.lms(data, mu),
-             c_batch(fn, arr, lambda: np.empty(shape)), B * nb),
+            ("extra: fresh result, C into reused memory", lambda: estimator.lms(data, mu),
+             c_batch(fn, arr, reused), B * nb),
             ("extra: into out=, against the C plain form",
              lambda: estimator.lms(data, mu, out=out), c_batch(fn, arr, reused, PLAIN), B * nb),
             ("floor: numpy 2*x into a fresh array (not numba)",
