@@ -103,10 +103,37 @@ def _controller(Ts):
     return hdd.controller(Ts=Ts)
 
 
-def _plant_and_controller(scenario, f_hz):
-    """P and C of the scenario's loop at f_hz (the controller does not depend on the modes)."""
-    P = lti.response_hz(hdd.plant(scenario.modes, Ts=scenario.Ts), f_hz)
-    return P, lti.response_hz(_controller(float(scenario.Ts)), f_hz)
+def _fixed_parts(scenario, noise, grid):
+    """What :func:`expected_autocorrelation` needs that does not depend on the modes:
+    the frequencies (tones, then the noise grid's midpoints), C and H_BPF there, and the
+    noise spectrum Phi (None without noise).  Computed once per inverse search."""
+    Ts = scenario.Ts
+    tones = np.asarray(scenario.tones_hz, float)
+    nz = scenario.noise
+    with_noise = noise and (nz.nrro_rms or nz.measurement_rms)
+    w = (np.arange(grid) + 0.5) * np.pi / grid if with_noise else np.empty(0)  # midpoints of [0, pi]
+    f = np.concatenate([tones, w / (2 * np.pi * Ts)])
+    C = lti.response_hz(_controller(float(Ts)), f)
+    H = lti.filter_response(*scenario.bpf, f, Ts)
+    phi = None
+    if with_noise:
+        b, a_lp = signal.butter(2, nz.nrro_corner_hz, fs=1.0 / Ts)
+        shape = np.abs(signal.freqz(b, a_lp, worN=w)[1]) ** 2
+        phi = nz.nrro_rms**2 * shape / shape.mean() + nz.measurement_rms**2
+    return tones, w, f, C, H, phi
+
+
+def _autocorrelation(scenario, lags, amplitude, fixed):
+    """Expected R(lags) of ``scenario`` from its :func:`_fixed_parts` ``fixed``."""
+    tones, w, f, C, H, phi = fixed
+    P = lti.response_hz(hdd.plant(scenario.modes, Ts=scenario.Ts), f)
+    gain = np.abs(P / (1 + C * P) * H)                                          # abs(P S H)
+    a = amplitude * PES_COUNTS_PER_UNIT * gain[:tones.size]
+    R = 0.5 * (a**2) @ np.cos(np.outer(2 * np.pi * tones * scenario.Ts, lags))
+    if phi is not None:
+        S_H = (gain / np.abs(P))[tones.size:]                                   # abs(S H)
+        R = R + (phi * S_H**2) @ np.cos(np.outer(w, lags)) / len(w)
+    return R
 
 
 def expected_autocorrelation(scenario, lags=2, amplitude=1.0, noise=True, grid=1 << 13):
@@ -117,25 +144,10 @@ def expected_autocorrelation(scenario, lags=2, amplitude=1.0, noise=True, grid=1
     spectrum of the Butterworth low-pass and the white measurement noise scaled to
     their RMS values, as :func:`~adaptive_servo.experiment.noise_to_pes` draws them.
     """
-    Ts = _scenario(scenario).Ts
+    _scenario(scenario)
     lags = np.arange(count("lags", lags) + 1)
     amplitude, grid = in_range("amplitude", amplitude, 0.0, np.inf), count("grid", grid, 16)
-    tones = np.asarray(scenario.tones_hz, float)
-    nz = scenario.noise
-    with_noise = noise and (nz.nrro_rms or nz.measurement_rms)
-    w = (np.arange(grid) + 0.5) * np.pi / grid if with_noise else np.empty(0)  # midpoints of [0, pi]
-    f = np.concatenate([tones, w / (2 * np.pi * Ts)])
-    P, C = _plant_and_controller(scenario, f)
-    gain = np.abs(P / (1 + C * P) * lti.filter_response(*scenario.bpf, f, Ts))   # abs(P S H)
-    a = amplitude * PES_COUNTS_PER_UNIT * gain[:tones.size]
-    R = 0.5 * (a**2) @ np.cos(np.outer(2 * np.pi * tones * Ts, lags))
-    if with_noise:
-        b, a_lp = signal.butter(2, nz.nrro_corner_hz, fs=1.0 / Ts)
-        shape = np.abs(signal.freqz(b, a_lp, worN=w)[1]) ** 2
-        phi = nz.nrro_rms**2 * shape / shape.mean() + nz.measurement_rms**2
-        S_H = (gain / np.abs(P))[tones.size:]                                   # abs(S H)
-        R = R + (phi * S_H**2) @ np.cos(np.outer(w, lags)) / grid
-    return R
+    return _autocorrelation(scenario, lags, amplitude, _fixed_parts(scenario, noise, grid))
 
 
 @dataclass(frozen=True)
@@ -213,11 +225,13 @@ def mode_for_lambda_star(lam, scenario, mode_index, *, damping=None, noise=True,
     if not lo < hi:
         raise ValueError(f"bracket_hz must be increasing, got {bracket_hz!r}")
 
+    fixed, lags = _fixed_parts(scenario, noise, 1 << 13), np.arange(2)  # modes only move
+
     def gap(f_hz):
         modes = list(scenario.modes)
         modes[mode_index] = (f_hz, z)
         sc = dataclasses.replace(scenario, modes=tuple(modes))
-        R = expected_autocorrelation(sc, 1, noise=noise)
+        R = _autocorrelation(sc, lags, 1.0, fixed)
         return R[1] / R[0] - lam
     grid = np.linspace(lo, hi, 25)
     values = np.array([gap(f) for f in grid])
