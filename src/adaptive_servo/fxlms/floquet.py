@@ -100,6 +100,24 @@ def _floquet_rho(tone_setup, mu, normalised, update_sign, update_first=False):
     return float(np.max(np.abs(np.linalg.eigvals(Phi))) ** (1.0 / period))
 
 
+def _floquet_rhos(tone_setup, mus, normalised, update_sign, update_first=False):
+    """:func:`_floquet_rho` for a list of step sizes, with one eigvals call on the
+    stack of transition matrices: for 4 x 4 matrices the call's overhead is most of
+    the cost.  The stacked call runs the same LAPACK routine on each matrix, and the
+    radius of each is then taken exactly as for one matrix, so the values match the
+    one-at-a-time ones bit for bit."""
+    (Au, Bu, Cu, Du), d, v, period = tone_setup
+    Phis = np.array([_transition_kernel(Au, Bu, Cu, Du, d, v, float(mu), bool(normalised),
+                                        float(update_sign), bool(update_first))
+                     for mu in mus])
+    rhos = []
+    for w in np.linalg.eigvals(Phis):
+        if np.all(w.imag == 0):   # as eigvals of one real matrix returns it
+            w = w.real
+        rhos.append(float(np.max(np.abs(w)) ** (1.0 / period)))
+    return rhos
+
+
 def floquet_radius(Gu, Gu_hat, f_hz, mu, *, normalised=False, update_sign=-1,
                    update_first=False, phase=_FLOQUET_PHASE):
     """Per-sample spectral radius of the exact FXLMS loop for a tone at f_hz.
@@ -125,8 +143,8 @@ def floquet_radii(Gu, Gu_hat, f_hz, mus, *, normalised=False, update_first=False
     mus = positive_array("mus", mus)
     _check_timing(Gu, update_first)
     setup = _floquet_tone(Gu, Gu_hat, f_hz)
-    return np.array([_floquet_rho(setup, float(m), normalised, -1, update_first)
-                     for m in np.ravel(mus)]).reshape(np.shape(mus))
+    return np.array(_floquet_rhos(setup, np.ravel(mus), normalised, -1, update_first)
+                    ).reshape(np.shape(mus))
 
 
 def _tone_period(f_hz, Ts):
@@ -140,14 +158,19 @@ def _check_sign(update_sign):
         raise ValueError(f"update_sign must be -1 or +1, got {update_sign!r}")
 
 
-def _first_unstable(unstable, lo, hi, points_per_decade, iterations):
+_SCAN_CHUNK = 16
+"""Step sizes of the log scan evaluated per call of ``unstable_many``."""
+
+
+def _first_unstable(unstable, lo, hi, points_per_decade, iterations, unstable_many=None):
     """First step size in [lo, hi] where ``unstable`` holds: a log scan, then bisection
     against the stable neighbour.  Returns 0.0 if lo is unstable, hi if no point is.
 
     The stable set in mu need not be an interval (a stable window above the first
     crossing, 're-entry', occurs for the normalised algorithm near 45 deg), so plain
     bisection between lo and hi can return a later crossing; an unstable window
-    narrower than the scan's spacing can still be missed.
+    narrower than the scan's spacing can still be missed.  ``unstable_many`` (optional)
+    is ``unstable`` for an array of step sizes (a list of booleans), for a cheaper scan.
     """
     lo, hi = positive("lo", lo), positive("hi", hi)
     if hi <= lo:
@@ -157,14 +180,22 @@ def _first_unstable(unstable, lo, hi, points_per_decade, iterations):
     except (TypeError, ValueError):
         raise ValueError(f"points_per_decade must be an integer >= 1, got {points_per_decade!r}") from None
     grid = np.geomspace(lo, hi, max(2, int(np.ceil(np.log10(hi / lo) * points_per_decade)) + 1))
-    bad = next((i for i, mu in enumerate(grid) if unstable(mu)), None)
+    iterations = count("iterations", iterations, 1)
+    if unstable_many is None:
+        bad = next((i for i, mu in enumerate(grid) if unstable(mu)), None)
+    else:                        # the same first index, _SCAN_CHUNK points per call
+        bad = next((i + int(np.argmax(hit)) for i in range(0, grid.size, _SCAN_CHUNK)
+                    for hit in [unstable_many(grid[i:i + _SCAN_CHUNK])] if any(hit)),
+                   None)
     if bad is None:
         return float(hi)
     if bad == 0:
         return 0.0
     a, b = grid[bad - 1], grid[bad]
-    for _ in range(count("iterations", iterations, 1)):
+    for _ in range(iterations):
         mid = np.sqrt(a * b)
+        if mid == a or mid == b:  # a, b adjacent: every later step changes nothing
+            break
         a, b = (a, mid) if unstable(mid) else (mid, b)
     return float(a)
 
@@ -180,8 +211,11 @@ def exact_mu_limit(Gu, Gu_hat, f_hz, *, normalised=False, update_first=False, lo
     """
     _check_timing(Gu, update_first)
     setup = _floquet_tone(Gu, Gu_hat, f_hz)
-    return _first_unstable(lambda mu: _floquet_rho(setup, mu, normalised, -1, update_first) >= 1.0,
-                           lo, hi, points_per_decade, iterations)
+    return _first_unstable(
+        lambda mu: _floquet_rho(setup, mu, normalised, -1, update_first) >= 1.0,
+        lo, hi, points_per_decade, iterations,
+        lambda mus: [r >= 1.0 for r in _floquet_rhos(setup, mus, normalised, -1,
+                                                     update_first)])
 
 
 def _model13_radius(P, f_hz, Ts, mu, V, normalised, phase):

@@ -9,7 +9,7 @@ from scipy import signal
 
 from .._checks import StepSizeWarning, count, finite_array, positive
 from ..lti import response_hz, shared_dt
-from .floquet import _floquet_rho, _floquet_tone
+from .floquet import _floquet_rhos, _floquet_tone
 from .models import ideal_compensator, model_for_ratio, ratio_model
 from .signals import tone
 from .simulation import classify, simulate
@@ -64,7 +64,7 @@ def convergence_map(Gu, Gd, f_hz, phases_deg, mu_v2, *, magnitude=1.0, seeds=8,
         P = magnitude * np.exp(1j * np.radians(ang))
         g = model_for_ratio(Gu, P, f_hz)
         setup = _floquet_tone(Gu, ratio_model(Gu, P, f_hz), f_hz)
-        rho[i] = [_floquet_rho(setup, mu, normalised, -1, update_first) for mu in mu_sim]
+        rho[i] = _floquet_rhos(setup, mu_sim, normalised, -1, update_first)
         for _ in range(seeds):
             d = tone(f_hz, Ts, n, phase=rng.uniform(0, 2 * np.pi))
             rows_d.append(d)
