@@ -203,9 +203,9 @@ def lms_explorer(fractions=(0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 3.
 
 def fxlms_explorer(angles_deg=tuple(np.arange(-170.0, 171.0, 10.0)),
                    mu_v2=(0.02, 0.05, 0.1, 0.2, 0.4, 0.8, 1.2, 1.8), n=2400, every=12):
-    """FXLMS on paper 2's plant at 48 Hz with a model placing P = e^{j angle} (|P| = 1):
+    """FXLMS on paper 2's plant at 48 Hz with a model placing P = e^{j angle} (abs(P) = 1):
     the point on the P-plane with the regions of (19) and (26), and the error norm of a
-    run from |eps(0)| = 1 (adaptation from sample 100, the filters in steady state)."""
+    run from abs(eps(0)) = 1 (adaptation from sample 100, the filters in steady state)."""
     T, F = 1.0 / paper.FX_SAMPLING_HZ, paper.FX_DISTURBANCE_HZ
     Gu, Gd = fxlms.plant()
     W = np.array(fxlms.ideal_compensator(Gu, Gd, F))
