@@ -377,8 +377,14 @@ def _f_grid(loop, n=4000, f_min_hz=10.0):
     return np.geomspace(below_nyquist("f_min_hz", f_min_hz, Ts), 0.5 / Ts * (1 - 1e-6), n)
 
 
+_last_crossover = [None]   # (loop, f_min_hz, fc): margins ask again for the same loop
+
+
 def crossover_hz(loop, f_min_hz=10.0):
     """Lowest gain-crossover frequency of L: first f where abs(L) falls through 1."""
+    last = _last_crossover[0]
+    if last is not None and last[0] is loop and last[1] == f_min_hz:
+        return last[2]            # the loop is held, so its id is not reused
     f = _f_grid(loop, f_min_hz=f_min_hz)
     g = np.log(np.abs(response_hz(loop, f)))
     idx = np.nonzero((g[:-1] > 0) & (g[1:] <= 0))[0]
@@ -386,8 +392,9 @@ def crossover_hz(loop, f_min_hz=10.0):
         raise ValueError("the loop gain never crosses 0 dB between "
                          f"{f_min_hz:g} Hz and Nyquist")
     i = idx[0]
-    return brentq(lambda x: np.log(np.abs(response_hz(loop, x))), f[i], f[i + 1],
-                  xtol=1e-9)
+    fc = brentq(lambda x: np.log(np.abs(response_hz(loop, x))), f[i], f[i + 1], xtol=1e-9)
+    _last_crossover[0] = (loop, f_min_hz, fc)
+    return fc
 
 
 def phase_margin_deg(loop, f_min_hz=10.0):
