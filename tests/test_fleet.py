@@ -94,6 +94,10 @@ def test_evaluate_equals_the_per_drive_functions(model):
             assert np.allclose(getattr(out[name], key), ref, rtol=1e-9, atol=1e-9)
         rad = fleet.closed_loop_radius(F1, F2, XI, XI, pairs, estimator_model=model)
         assert np.array_equal(out[name].stable, rad < 1)
+        # the radius kept by evaluate is the generic route's: modal states, so only
+        # the coordinates differ from the physical model's
+        assert np.allclose(out[name].radius, rad, rtol=0, atol=1e-9)
+        assert np.array_equal(out[name].subset(2).radius, out[name].radius[:2])
         peaks = [[20 * np.log10(np.abs(L[i, np.abs(f / fm - 1) < 0.03])).max()
                   for fm in (F1[i], F2[i])] for i in range(3)]
         assert np.allclose(out[name].peak_db, peaks, atol=1e-9)

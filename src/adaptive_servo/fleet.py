@@ -311,19 +311,22 @@ class LoopMetrics:
     """Loop metrics of every drive under one notch strategy (arrays over the drives):
     crossover [Hz], phase margin [deg], gain margin above crossover [dB]
     (:func:`loop_metrics`), the largest loop gain [dB] within 3 % of each mode
-    (drives, modes), and closed-loop stability."""
+    (drives, modes), closed-loop stability and, from :func:`evaluate`, the spectral
+    radius it was decided by (None when the metrics were given without it)."""
 
     fc_hz: np.ndarray
     pm_deg: np.ndarray
     gm_db: np.ndarray
     peak_db: np.ndarray
     stable: np.ndarray
+    radius: np.ndarray = None
 
     def subset(self, n):
         """The metrics of the first ``n`` drives."""
         n = count("n", n, 1, len(self.stable))
         return LoopMetrics(self.fc_hz[:n], self.pm_deg[:n], self.gm_db[:n],
-                           self.peak_db[:n], self.stable[:n])
+                           self.peak_db[:n], self.stable[:n],
+                           None if self.radius is None else self.radius[:n])
 
 
 def evaluate(plants, controller, strategies, f_hz, chunk=1000):
@@ -335,7 +338,8 @@ def evaluate(plants, controller, strategies, f_hz, chunk=1000):
     notch arrays of shape (drives, k) or (k,), placed between controller and plant.  Each
     chunk's plant responses on the grid ``f_hz`` are computed once and shared by the
     strategies; stability comes from the eigenvalues of the interconnection
-    (:func:`adaptive_servo.population.closed_loop_radius`).  Returns {name: LoopMetrics}.
+    (:func:`adaptive_servo.population.closed_loop_radius`, kept as ``radius``).  Returns
+    {name: LoopMetrics}.
     """
     population._check_controller(controller, instance("plants", plants, population.ModalPlants).Ts)
     f = finite_array("f_hz", f_hz, ndim=1)
@@ -376,7 +380,8 @@ def evaluate(plants, controller, strategies, f_hz, chunk=1000):
             for key, v in zip(("fc_hz", "pm_deg", "gm_db", "peak_db"), out):
                 c[key].append(v)
             ctrl = with_notches(controller, pairs, m, Ts)
-            c["stable"].append(population.closed_loop_radius(part, ctrl) < 1)
+            c["radius"].append(population.closed_loop_radius(part, ctrl))
+            c["stable"].append(c["radius"][-1] < 1)
     return {name: LoopMetrics(**{k: np.concatenate(v) for k, v in c.items()})
             for name, c in cols.items()}
 
