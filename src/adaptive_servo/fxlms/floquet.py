@@ -52,6 +52,17 @@ def _transition_kernel(Au, Bu, Cu, Du, d, v, mu, normalised, sign, update_first=
     return Phi
 
 
+@njit(cache=True)
+def _transition_kernels(Au, Bu, Cu, Du, d, v, mus, normalised, sign, update_first):
+    """:func:`_transition_kernel` for each step size in ``mus``, in one compiled call."""
+    m = 2 + Au.shape[0]
+    out = np.empty((mus.size, m, m))
+    for i in range(mus.size):
+        out[i] = _transition_kernel(Au, Bu, Cu, Du, d, v, mus[i], normalised, sign,
+                                    update_first)
+    return out
+
+
 def transition_matrix(Gu, d, v, mu, *, normalised=False, update_sign=-1, update_first=False):
     """Exact one-pass transition of the homogeneous FXLMS loop along given d and v.
 
@@ -107,15 +118,12 @@ def _floquet_rhos(tone_setup, mus, normalised, update_sign, update_first=False):
     radius of each is then taken exactly as for one matrix, so the values match the
     one-at-a-time ones bit for bit."""
     (Au, Bu, Cu, Du), d, v, period = tone_setup
-    Phis = np.array([_transition_kernel(Au, Bu, Cu, Du, d, v, float(mu), bool(normalised),
-                                        float(update_sign), bool(update_first))
-                     for mu in mus])
-    rhos = []
-    for w in np.linalg.eigvals(Phis):
-        if np.all(w.imag == 0):   # as eigvals of one real matrix returns it
-            w = w.real
-        rhos.append(float(np.max(np.abs(w)) ** (1.0 / period)))
-    return rhos
+    Phis = _transition_kernels(Au, Bu, Cu, Du, d, v, np.asarray(mus, dtype=float),
+                               bool(normalised), float(update_sign), bool(update_first))
+    w = np.linalg.eigvals(Phis)
+    real = (w.imag == 0).all(axis=1)   # eigvals of one such matrix returns w.real
+    largest = np.where(real, np.abs(w.real).max(axis=1), np.abs(w).max(axis=1))
+    return [float(m ** (1.0 / period)) for m in largest]   # np.float64 ** as for one
 
 
 def floquet_radius(Gu, Gu_hat, f_hz, mu, *, normalised=False, update_sign=-1,
