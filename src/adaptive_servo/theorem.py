@@ -145,17 +145,30 @@ def error_recursion(x, mu, e0, lam_star):
     return out
 
 
+def window_assumptions(x, lam_star=None, h_values=None):
+    """:func:`measure` of x at each window h that :func:`best_h` tries (default: 60
+    log-spaced from 2 to n/4, at most 20000), keeping those with delta > 0.
+
+    None of it depends on mu, so a caller bounding one signal at many step sizes can
+    measure once: min over the list of :func:`bound` is the bound at :func:`best_h`.
+    """
+    x = finite_array("x", x, ndim=1)
+    if lam_star is None:
+        lam_star = optimum_lambda(x)
+    if h_values is None:
+        h_values = np.unique(np.geomspace(2, min(x.size // 4, 20000), 60).astype(int))
+    gamma, M = float(np.max(x * x)), float(np.max(np.abs(q(x, lam_star))))  # as measure
+    found = (Assumptions(gamma=gamma, h=int(h), delta=excitation_level(x, h), M=M,
+                         lam_star=float(lam_star)) for h in h_values)
+    return [a for a in found if a.delta > 0]
+
+
 def best_h(x, mu, lam_star=None, h_values=None):
     """The window h of (36) giving the tightest bound N(mu) for this signal and mu."""
     x = finite_array("x", x, ndim=1)
     mu = positive("mu", mu)      # no warning: theorem1 maps N(mu) up to and past 1/gamma
-    if h_values is None:
-        h_values = np.unique(np.geomspace(2, min(x.size // 4, 20000), 60).astype(int))
     best = None
-    for h in h_values:
-        a = measure(x, h, lam_star)
-        if a.delta <= 0:
-            continue
+    for a in window_assumptions(x, lam_star, h_values):
         N = float(bound(mu, a.M, a.delta, a.h))
         if best is None or N < best[0]:
             best = (N, a)
