@@ -159,6 +159,9 @@ SPEC = {
     # theorem
     "theorem.best_h": _spec(lambda: dict(x=obj("X"), mu=1e-2),
                             dict(x="arr", mu="pos", lam_star="lamc", h_values="skip"), cost=4),
+    "theorem.window_assumptions": _spec(lambda: dict(x=obj("X")),
+                                        dict(x="arr", lam_star="lamc", h_values="skip"),
+                                        cost=4),
     "theorem.bound": _spec(lambda: dict(mu=1e-3, M=1.0, delta=1.0, h=10),
                            dict(mu="parr", M="nonneg", delta="pos", h="pos")),
     "theorem.bound_derivative": _spec(lambda: dict(mu=1e-3, M=1.0, delta=1.0, h=10),

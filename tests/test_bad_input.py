@@ -109,6 +109,7 @@ CASES = [
     (theorem.y_star_bound_exact, ([1.0], [7000.0], 2.0, TS), {}, ValueError, "lam_star must lie in"),
     (theorem.error_recursion, (X, 0.0, 0.1, 0.2), {}, ValueError, "mu must be > 0"),
     (theorem.best_h, (X, -1.0), {}, ValueError, "mu must be > 0"),
+    (theorem.window_assumptions, (X, 3.0), {}, ValueError, "lam_star must lie in"),
     (theorem.bound_infimum, (np.zeros(50),), {}, ValueError, "x must not be identically zero"),
     (theorem.contraction_exponent, (X, 0.0), {}, ValueError, "mu must be > 0"),
     (theorem.transient_gain, (X[:2], 1e-3), {}, ValueError, "x must hold at least 3 samples"),
