@@ -18,7 +18,6 @@ import json
 import os
 import pathlib
 import re
-import shutil
 
 from docutils import nodes
 from sphinx.util import logging
@@ -44,10 +43,18 @@ def _status_dir(app):
 
 
 def _start(app):
+    # kept across builds: an incremental build executes only the chapters it re-reads,
+    # so the others' recorded rows must survive (stale ones go in _forget_reread)
     folder = _status_dir(app)
-    shutil.rmtree(folder, ignore_errors=True)
-    folder.mkdir(parents=True)
+    folder.mkdir(parents=True, exist_ok=True)
     os.environ[ENV] = str(folder)
+
+
+def _forget_reread(app, env, docnames):
+    """A chapter about to be read (and executed) again records its rows anew."""
+    for doc in docnames:
+        (_status_dir(app) / f"{doc.split('/')[-1]}.json").unlink(missing_ok=True)
+    _collect_parts(app, env)
 
 
 def _chapters(app):
@@ -188,6 +195,6 @@ def setup(app):
     app.add_node(status_placeholder)
     app.add_directive("reproduction-status", ReproductionStatus)
     app.connect("builder-inited", _start)
-    app.connect("env-before-read-docs", lambda app, env, docnames: _collect_parts(app, env))
+    app.connect("env-before-read-docs", _forget_reread)
     app.connect("doctree-resolved", _resolve)
     return {"parallel_read_safe": False, "parallel_write_safe": True}
