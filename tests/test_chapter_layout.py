@@ -197,3 +197,37 @@ def test_exercises_are_graded(path):
     assert not ungraded, f"titles must start with ★, ★★ or ★★★ and a space: {ungraded}"
     for kind in ("(derivation)", "(modelling)"):
         assert any(kind in t for t in titles), f"no exercise marked {kind}: {titles}"
+
+
+def _glue_only(src):
+    """True for a cell whose every statement is report.glue(...) or _ = report.glue(...)."""
+    import ast
+    try:
+        body = ast.parse(src).body
+    except SyntaxError:
+        return False
+    def glue_call(v):
+        return (isinstance(v, ast.Call) and isinstance(v.func, ast.Attribute)
+                and v.func.attr == "glue" and isinstance(v.func.value, ast.Name)
+                and v.func.value.id == "report")
+    return bool(body) and all(
+        (isinstance(s, ast.Expr) and glue_call(s.value))
+        or (isinstance(s, ast.Assign) and glue_call(s.value)
+            and all(isinstance(t, ast.Name) and t.id == "_" for t in s.targets))
+        for s in body)
+
+
+@pytest.mark.parametrize("path", CHAPTERS, ids=lambda p: p.stem)
+def test_cells_that_only_glue_are_collapsed(path):
+    """A cell that only hands numbers to the prose shows nothing a reader needs: its
+    source is collapsed (hide-input), so the page reads as prose and results."""
+    bare = [i for i, c in enumerate(cells(path)) if c["cell_type"] == "code"
+            and _glue_only(source(c))
+            and not any(t.startswith(("hide-", "remove-")) for t in c["metadata"].get("tags", []))]
+    assert not bare, f"glue-only cells without hide-input: {bare}"
+
+
+def test_glue_only_rule_tells_glue_from_work():
+    assert _glue_only('report.glue("a", 1.0)\n_ = report.glue("b", x)')
+    assert not _glue_only('x = f()\nreport.glue("a", x)')
+    assert not _glue_only('print(report.glue("a", 1.0))')
