@@ -69,10 +69,16 @@ def finite_array(name, values, *, ndim=None, check_finite=True):
     let a non-finite sample reach their result and the caller checks that).  The
     memory layout of ``values`` is kept.
     """
+    return _numeric_array(name, values, float, ndim, check_finite)
+
+
+def _numeric_array(name, values, dtype, ndim, check_finite):
+    """The shared body of :func:`finite_array` (float) and :func:`complex_array`."""
     arr = np.asarray(values)
-    if arr.dtype.kind not in "biuf":
-        raise TypeError(f"{name} must be a real numeric array, got dtype {arr.dtype}")
-    arr = arr.astype(float, copy=False)
+    kinds, what = ("biufc", "a numeric") if dtype is complex else ("biuf", "a real numeric")
+    if arr.dtype.kind not in kinds:
+        raise TypeError(f"{name} must be {what} array, got dtype {arr.dtype}")
+    arr = arr.astype(dtype, copy=False)
     if ndim is not None and arr.ndim not in np.atleast_1d(ndim):
         raise ValueError(f"{name} must have ndim in {tuple(np.atleast_1d(ndim))}, "
                          f"got shape {arr.shape}")
@@ -112,16 +118,7 @@ def finite_complex(name, value, *, nonzero=False):
 
 def complex_array(name, values, *, ndim=None):
     """Complex array with no NaN/inf (real input accepted)."""
-    arr = np.asarray(values)
-    if arr.dtype.kind not in "biufc":
-        raise TypeError(f"{name} must be a numeric array, got dtype {arr.dtype}")
-    arr = arr.astype(complex, copy=False)
-    if ndim is not None and arr.ndim not in np.atleast_1d(ndim):
-        raise ValueError(f"{name} must have ndim in {tuple(np.atleast_1d(ndim))}, "
-                         f"got shape {arr.shape}")
-    if not np.isfinite(arr).all():
-        raise ValueError(f"{name} must contain only finite values (no NaN or inf)")
-    return arr
+    return _numeric_array(name, values, complex, ndim, True)
 
 
 def system(name, sys, Ts=None, *, siso=True):
