@@ -358,28 +358,31 @@ def evaluate(plants, controller, strategies, f_hz, chunk=1000):
                     raise ValueError(f"notch {label} of strategy {name!r} must have shape (k,) "
                                      f"or ({n}, k), got {np.shape(x)}")
     zinv = np.exp(-2j * np.pi * f * Ts)
+    # per strategy, once: the product of the notches every drive shares (applied to the
+    # loop gain directly) and the per-drive notches as (drives, k) arrays (to the kernel)
+    shared, full = {}, {}
+    for name, pairs in strategies.items():
+        shared[name], full[name] = np.ones_like(zinv), []
+        for b, a in pairs:
+            full[name].append((np.broadcast_to(b, (n, np.shape(b)[-1])),
+                               np.broadcast_to(a, (n, np.shape(a)[-1]))))
+            if _shared(b) and _shared(a):
+                shared[name] = shared[name] * filter_response(*(x[0] for x in full[name][-1]),
+                                                              f, Ts)
     for lo in range(0, n, chunk):
         part = plants.rows(lo, lo + chunk)
         m = len(part)
-        PC = np.ascontiguousarray(C * population.response(part, f))
+        PC = C * population.response(part, f)
         for name, pairs in strategies.items():
-            L0, own = PC, []
-            for b, a in pairs:
-                if _shared(b) and _shared(a):   # one notch for all drives: once
-                    L0 = L0 * filter_response(np.reshape(b, (-1, np.shape(b)[-1]))[0],
-                                              np.reshape(a, (-1, np.shape(a)[-1]))[0], f, Ts)
-                else:
-                    own.append((np.broadcast_to(b, (n, np.shape(b)[-1]))[lo:lo + m],
-                                np.broadcast_to(a, (n, np.shape(a)[-1]))[lo:lo + m]))
-            pairs = [(np.broadcast_to(b, (n, np.shape(b)[-1]))[lo:lo + m],
-                      np.broadcast_to(a, (n, np.shape(a)[-1]))[lo:lo + m]) for b, a in pairs]
+            rows = [(b[lo:lo + m], a[lo:lo + m]) for b, a in full[name]]
+            own = [r for r, (b, a) in zip(rows, pairs) if not (_shared(b) and _shared(a))]
             c = cols[name]
             out = [np.empty(m), np.empty(m), np.empty(m), np.empty((m, modes.shape[1]))]
-            loop_rows(np.ascontiguousarray(L0), f, *_stacked(own, m, zinv),
+            loop_rows(np.ascontiguousarray(PC * shared[name]), f, *_stacked(own, m, zinv),
                       np.ascontiguousarray(modes[lo:lo + m]), *out)
             for key, v in zip(("fc_hz", "pm_deg", "gm_db", "peak_db"), out):
                 c[key].append(v)
-            ctrl = with_notches(controller, pairs, m, Ts)
+            ctrl = with_notches(controller, rows, m, Ts)
             c["radius"].append(population.closed_loop_radius(part, ctrl))
             c["stable"].append(c["radius"][-1] < 1)
     return {name: LoopMetrics(**{k: np.concatenate(v) for k, v in c.items()})
