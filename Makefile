@@ -12,6 +12,13 @@ NOTEBOOKS := $(wildcard book/*.ipynb)
 export OPENBLAS_NUM_THREADS := 1
 export OMP_NUM_THREADS := 1
 export MKL_NUM_THREADS := 1
+# Bytecode caches are what makes a rerun warm (pytest's rewritten test modules too); an
+# environment that turns them off would pay the compilation on every run.
+unexport PYTHONDONTWRITEBYTECODE
+# matplotlib's font cache, per clone: the per-user one is shared by every clone and venv
+# and can go stale (one here listed none of matplotlib's own fonts), and then every
+# mathtext label prints findfont warnings into the pages.
+export MPLCONFIGDIR := $(CURDIR)/$(VENV)/matplotlib
 
 .PHONY: book test unit nbval strip clean venv bench check-html bench-scale
 
@@ -30,17 +37,21 @@ book: $(STAMP)
 
 # Unit tests and every chapter executed by nbval (asserts inside the cells are the
 # checks), in one session on two workers: --dist loadscope keeps each notebook's cells,
-# and each test module, on one worker in order (nbval's advice for xdist).
+# and each test module, on one worker in order (nbval's advice for xdist), and units go
+# out longest first (conftest.py).  The chapters' kernels are forked from a process that
+# has imported the package once (tests/warm_kernels/); KERNEL=--nbval-current-env
+# starts a cold kernel per chapter instead.
 WORKERS ?= 2
+KERNEL ?= --nbval-kernel-name adaptive-servo-warm
 test: $(STAMP)
-	$(BIN)/python -m pytest -n $(WORKERS) --dist loadscope --nbval-lax --nbval-current-env \
-	  tests/ $(NOTEBOOKS)
+	$(BIN)/python -m pytest -n $(WORKERS) --dist loadscope --no-loadscope-reorder \
+	  --nbval-lax $(KERNEL) tests/ $(NOTEBOOKS)
 
 unit: $(STAMP)
 	$(BIN)/python -m pytest tests/
 
 nbval: $(STAMP)
-	$(BIN)/python -m pytest --nbval-lax --nbval-current-env $(NOTEBOOKS)
+	$(BIN)/python -m pytest --nbval-lax $(KERNEL) $(NOTEBOOKS)
 
 # Remove outputs and execution counts from every chapter before committing.
 strip: $(STAMP)
