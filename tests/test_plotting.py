@@ -29,21 +29,26 @@ def png_size(data):
     return struct.unpack(">II", data[16:24])
 
 
-def run_in_kernel(setup):
+def figures_in_kernel(*setups):
+    """Execute one figure cell per setup, in order, in one new kernel: (width, height,
+    metadata) of each cell's PNG."""
     nbformat = pytest.importorskip("nbformat")
     nbclient = pytest.importorskip("nbclient")
     nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(
-        FIGURE_CELL.format(setup=setup))])
+        FIGURE_CELL.format(setup=setup)) for setup in setups])
     nbclient.NotebookClient(nb, timeout=120, kernel_name="python3").execute()
-    (out,) = [o for o in nb.cells[0].outputs if "image/png" in o.get("data", {})]
-    width, height = png_size(base64.b64decode(out["data"]["image/png"]))
-    meta = out.get("metadata", {}).get("image/png", {})
-    return width, height, meta
+    figures = []
+    for cell in nb.cells:
+        (out,) = [o for o in cell.outputs if "image/png" in o.get("data", {})]
+        width, height = png_size(base64.b64decode(out["data"]["image/png"]))
+        figures.append((width, height, out.get("metadata", {}).get("image/png", {})))
+    return figures
 
 
 def test_kernel_figures_are_retina_at_their_displayed_size():
-    plain_w, plain_h, plain_meta = run_in_kernel("")
-    w, h, meta = run_in_kernel("plotting.use_book_style()")
+    # the plain figure comes first, before the style is set, in the same kernel
+    (plain_w, plain_h, plain_meta), (w, h, meta) = figures_in_kernel(
+        "", "plotting.use_book_style()")
     assert "width" not in plain_meta        # IPython's default PNG: no size hint
     # twice the pixels of the displayed size, which is what the plain PNG shows
     assert (meta["width"], meta["height"]) == (w // 2, h // 2)
