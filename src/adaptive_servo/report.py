@@ -202,6 +202,7 @@ def comparison_table(rows):
 
     :class:`Comparison` rows and :class:`Finding` rows go to separate tables when both
     occur; the result is the comparison table, or a pair of tables."""
+    rows = _checked_rows(rows)
     comparisons = [r for r in rows if isinstance(r, Comparison)]
     findings = [r for r in rows if isinstance(r, Finding)]
     tables = []
@@ -291,16 +292,24 @@ def record(rows, chapter):
     return path
 
 
+def _checked_rows(rows):
+    """``rows`` as a list of :class:`Comparison` / :class:`Finding`, or a named error."""
+    if isinstance(rows, (str, bytes)) or not hasattr(rows, "__iter__"):
+        raise TypeError(f"rows must be a sequence of Comparison or Finding rows, got {rows!r}")
+    rows = list(rows)
+    for i, r in enumerate(rows):
+        if not isinstance(r, (Comparison, Finding)):
+            raise ValueError(f"rows[{i}] must be a Comparison or a Finding, got {type(r).__name__}")
+    return rows
+
+
 def assert_all(rows, chapter=None):
     """Raise AssertionError naming every row outside its tolerance (returns None).
 
     With ``chapter`` given, the rows are also recorded (see :data:`STATUS_DIR_ENV`) so
     the book's status table shows exactly what this chapter asserted.
     """
-    rows = list(rows)
-    for i, r in enumerate(rows):
-        if not isinstance(r, (Comparison, Finding)):
-            raise ValueError(f"rows[{i}] must be a Comparison or a Finding, got {type(r).__name__}")
+    rows = _checked_rows(rows)
     if chapter is not None:
         record(rows, chapter)
     bad = [r for r in rows if not r.ok]

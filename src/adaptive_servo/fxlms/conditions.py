@@ -123,7 +123,7 @@ def q2(v, P, f_hz, Ts, mu):
     rank-one update.  For the normalised algorithm pass mu / (v_k^2 + v_{k-1}^2).
     """
     v = finite_array("v", v, ndim=1)
-    c0, c1 = two_tap(finite_complex("P", P), f_hz, Ts)
+    c0, c1 = two_tap(finite_complex("P", P), finite("f_hz", f_hz), Ts)
     mu = positive_array("mu", mu)
     if mu.ndim and mu.shape != v.shape:
         raise ValueError(f"mu must be a scalar or have the shape of v {v.shape}, got {mu.shape}")

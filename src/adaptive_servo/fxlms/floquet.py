@@ -157,8 +157,9 @@ def floquet_radii(Gu, Gu_hat, f_hz, mus, *, normalised=False, update_first=False
 
 def _tone_period(f_hz, Ts):
     """Samples in one period of a tone at f_hz (f_hz Ts rational, period <= 600)."""
+    f_hz = finite("f_hz", f_hz)                  # one tone: a scalar frequency
     _omega_T(f_hz, Ts)
-    return Fraction(float(f_hz) * float(Ts)).limit_denominator(600).denominator
+    return Fraction(f_hz * float(Ts)).limit_denominator(600).denominator
 
 
 def _check_sign(update_sign):

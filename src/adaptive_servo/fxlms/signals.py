@@ -8,6 +8,7 @@ from .models import _omega_T
 
 def tone(f_hz, Ts, n, phase=0.0, amplitude=1.0):
     """Harmonic disturbance d(k) = amplitude cos(2 pi f k Ts + phase)."""
+    f_hz = finite("f_hz", f_hz)                  # one tone: a scalar frequency
     _omega_T(f_hz, Ts)
     n, phase, amplitude = count("n", n, 1), finite("phase", phase), positive("amplitude", amplitude)
     return amplitude * np.cos(2 * np.pi * f_hz * Ts * np.arange(n) + phase)
