@@ -44,10 +44,8 @@ def _check_modes(modes, Ts=None):
         except (TypeError, ValueError):
             raise ValueError(f"modes[{i}] must be a (frequency_hz, damping) pair, "
                              f"got {mode!r}") from None
-        if Ts is None:
-            f_hz = positive(f"modes[{i}] frequency_hz", f_hz)
-        else:
-            f_hz = below_nyquist(f"modes[{i}] frequency_hz", f_hz, Ts)
+        name = f"modes[{i}] frequency_hz"
+        f_hz = positive(name, f_hz) if Ts is None else below_nyquist(name, f_hz, Ts)
         damping = positive(f"modes[{i}] damping", damping)
         checked.append((f_hz, damping))
     return tuple(checked)
@@ -372,29 +370,31 @@ def excitation_to_pes(modes=DEFAULT_MODES, notches=(), *, Ka=paper.KA, Ts=paper.
 
 # --- margins (frequency_response lives in lti and is re-exported here) ---------------
 
-def _f_grid(loop, n=4000, f_min_hz=10.0):
+_last = {"loop": None}   # the last loop's grid response and crossover: margins ask again
+
+
+def _grid(loop, f_min_hz):
+    """(f, L(f)) on 4000 log-spaced points to Nyquist, kept for one (held) loop."""
     Ts = system("loop", loop)
-    return np.geomspace(below_nyquist("f_min_hz", f_min_hz, Ts), 0.5 / Ts * (1 - 1e-6), n)
-
-
-_last_crossover = [None]   # (loop, f_min_hz, fc): margins ask again for the same loop
+    f_lo = below_nyquist("f_min_hz", f_min_hz, Ts)
+    if _last["loop"] is not loop or _last["f_lo"] != f_lo:
+        f = np.geomspace(f_lo, 0.5 / Ts * (1 - 1e-6), 4000)
+        _last.update(loop=loop, f_lo=f_lo, f=f, L=response_hz(loop, f), fc=None)
+    return _last["f"], _last["L"]
 
 
 def crossover_hz(loop, f_min_hz=10.0):
     """Lowest gain-crossover frequency of L: first f where abs(L) falls through 1."""
-    last = _last_crossover[0]
-    if last is not None and last[0] is loop and last[1] == f_min_hz:
-        return last[2]            # the loop is held, so its id is not reused
-    f = _f_grid(loop, f_min_hz=f_min_hz)
-    g = np.log(np.abs(response_hz(loop, f)))
-    idx = np.nonzero((g[:-1] > 0) & (g[1:] <= 0))[0]
-    if idx.size == 0:
-        raise ValueError("the loop gain never crosses 0 dB between "
-                         f"{f_min_hz:g} Hz and Nyquist")
-    i = idx[0]
-    fc = brentq(lambda x: np.log(np.abs(response_hz(loop, x))), f[i], f[i + 1], xtol=1e-9)
-    _last_crossover[0] = (loop, f_min_hz, fc)
-    return fc
+    f, Lf = _grid(loop, f_min_hz)
+    if _last["fc"] is None:
+        g = np.log(np.abs(Lf))
+        i = np.nonzero((g[:-1] > 0) & (g[1:] <= 0))[0]
+        if i.size == 0:
+            raise ValueError("the loop gain never crosses 0 dB between "
+                             f"{f_min_hz:g} Hz and Nyquist")
+        _last["fc"] = brentq(lambda x: np.log(np.abs(response_hz(loop, x))), f[i[0]],
+                             f[i[0] + 1], xtol=1e-9)
+    return _last["fc"]
 
 
 def phase_margin_deg(loop, f_min_hz=10.0):
@@ -405,8 +405,7 @@ def phase_margin_deg(loop, f_min_hz=10.0):
 
 def phase_crossovers_hz(loop, f_min_hz=10.0):
     """Frequencies where the angle of L passes through -180 deg (L real and negative)."""
-    f = _f_grid(loop, f_min_hz=f_min_hz)
-    Lf = response_hz(loop, f)
+    f, Lf = _grid(loop, f_min_hz)
     # -L crosses the positive real axis where Im(-L) changes sign with Re(-L) > 0.
     im = np.imag(-Lf)
     out = []
