@@ -227,19 +227,22 @@ def mode_for_lambda_star(lam, scenario, mode_index, *, damping=None, noise=True,
 
     fixed, lags = _fixed_parts(scenario, noise, 1 << 13), np.arange(2)  # modes only move
 
+    seen = {}          # brentq starts at the bracket's ends, which the scan has seen
+
     def gap(f_hz):
-        modes = list(scenario.modes)
-        modes[mode_index] = (f_hz, z)
-        sc = dataclasses.replace(scenario, modes=tuple(modes))
-        R = _autocorrelation(sc, lags, 1.0, fixed)
-        return R[1] / R[0] - lam
+        if f_hz not in seen:
+            modes = list(scenario.modes)
+            modes[mode_index] = (f_hz, z)
+            sc = dataclasses.replace(scenario, modes=tuple(modes))
+            R = _autocorrelation(sc, lags, 1.0, fixed)
+            seen[f_hz] = R[1] / R[0] - lam
+        return seen[f_hz]
     grid = np.linspace(lo, hi, 25)
-    values = np.array([gap(f) for f in grid])
-    sign_change = np.nonzero(np.sign(values[:-1]) != np.sign(values[1:]))[0]
-    if not sign_change.size:
-        return float("nan")
-    i = sign_change[0]
-    return float(brentq(gap, grid[i], grid[i + 1], xtol=0.01))
+    # the first sign change is the answer's bracket: the scan stops there
+    for i in range(grid.size - 1):
+        if np.sign(gap(grid[i])) != np.sign(gap(grid[i + 1])):
+            return float(brentq(gap, grid[i], grid[i + 1], xtol=0.01))
+    return float("nan")
 
 
 def simulate_open_loop(scenario, n=20000, settle=2000, amplitude=1.0):
