@@ -18,6 +18,7 @@ from scipy.optimize import brentq
 
 from . import paper
 from ._checks import below_nyquist, count, finite, finite_array, in_range, positive, system
+from ._fast_response import margin_response
 from .lti import response_hz
 
 DEFAULT_MODES = ((paper.MODE1_HZ_ESTIMATED, 0.03), (paper.MODE2_HZ_ESTIMATED, 0.03))
@@ -374,12 +375,12 @@ _last = {"loop": None}   # the last loop's grid response and crossover: margins 
 
 
 def _grid(loop, f_min_hz):
-    """(f, L(f)) on 4000 log-spaced points to Nyquist, kept for one (held) loop."""
+    """(f, L(f)) on 4000 log-spaced points to Nyquist (signs only), kept for one loop."""
     Ts = system("loop", loop)
     f_lo = below_nyquist("f_min_hz", f_min_hz, Ts)
     if _last["loop"] is not loop or _last["f_lo"] != f_lo:
         f = np.geomspace(f_lo, 0.5 / Ts * (1 - 1e-6), 4000)
-        _last.update(loop=loop, f_lo=f_lo, f=f, L=response_hz(loop, f), fc=None)
+        _last.update(loop=loop, f_lo=f_lo, f=f, L=margin_response(loop, f), fc=None)
     return _last["f"], _last["L"]
 
 
@@ -410,8 +411,7 @@ def phase_crossovers_hz(loop, f_min_hz=10.0):
     im = np.imag(-Lf)
     out = []
     for i in np.nonzero(np.sign(im[:-1]) != np.sign(im[1:]))[0]:
-        x = brentq(lambda s: np.imag(-response_hz(loop, s)), f[i], f[i + 1],
-                   xtol=1e-9)
+        x = brentq(lambda s: np.imag(-response_hz(loop, s)), f[i], f[i + 1], xtol=1e-9)
         if np.real(-response_hz(loop, x)) > 0:
             out.append(x)
     return np.array(out)
