@@ -131,6 +131,8 @@ CASES = [
     (fleet.plant_response, (ONE, [10050.0], 0.0, 0.03, [100.0]), {}, ValueError, "xi1 must be > 0"),
     (fleet.closed_loop_system, (ONE, [10050.0], 0.03, -0.1), {}, ValueError, "xi2 must be > 0"),
     (fleet.closed_loop_radius, ([NAN], [10050.0], 0.03, 0.03), {}, ValueError, "f1_hz must contain only finite"),
+    (fleet.closed_loop_radii, (ONE, [10050.0], 0.03, 0.03, [[]]), {}, TypeError, "strategies must be a builtins.dict"),
+    (fleet.closed_loop_radii, (ONE, [10050.0], 0.03, 0.03, {"x": []}), {"Td": 1.0}, ValueError, "Td must lie in"),
     (fleet.loop_metrics, (np.ones((2, 3)), [1.0, 2.0]), {}, ValueError, "L must have shape"),
     (fleet.controller_response, ([NAN],), {}, ValueError, "f_hz must contain only finite"),
     (fleet.notches_from_lambda, ([1.5],), {}, ValueError, "lam must lie in"),

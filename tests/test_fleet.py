@@ -153,3 +153,40 @@ def test_plant_response_handles_equal_close_and_overdamped_modes():
 def test_plant_response_checks_its_sampling_arguments(kwargs, exc, fragment):
     with pytest.raises(exc, match=fragment):
         fleet.plant_response([7400.0], [10050.0], 0.03, 0.03, [100.0], **kwargs)
+
+
+def test_loop_rows_band_search_equals_the_full_scan():
+    """On an ascending grid the kernel finds each mode's +-3 % band by bisection; on
+    any other order it scans the whole grid.  The largest gain over a set does not
+    depend on its order, so both must give the same peaks, bit for bit, also for a
+    band cut by either end of the grid and for a mode outside it (no points)."""
+    from adaptive_servo._fleet_kernels import loop_rows
+    rng = np.random.default_rng(3)
+    f = np.sort(rng.uniform(100.0, 12000.0, 700))
+    modes = np.array([[f[0], 7400.0], [f[-1] * 1.01, 11990.0], [50.0, 30000.0]])
+    PC = rng.normal(size=(3, f.size)) + 1j * rng.normal(size=(3, f.size))
+    zpow = np.ones((f.size, 1))
+    none = np.zeros((0, 3, 1))
+    peaks = []
+    for order in (np.arange(f.size), rng.permutation(f.size)):
+        out = [np.empty(3), np.empty(3), np.empty(3), np.empty((3, 2))]
+        loop_rows(np.ascontiguousarray(PC[:, order]), f[order], zpow, none, none, modes, *out)
+        peaks.append(out[3])
+    ref = [[20 * np.log10(np.abs(PC[i, np.abs(f / fm - 1) < 0.03])).max()
+            if np.any(np.abs(f / fm - 1) < 0.03) else -np.inf for fm in modes[i]]
+           for i in range(3)]
+    assert np.array_equal(peaks[0], peaks[1])
+    assert np.allclose(peaks[0], ref, rtol=1e-12, atol=0)   # numpy's abs and log10
+    assert peaks[0][2, 0] == peaks[0][2, 1] == -np.inf and np.isfinite(peaks[0][:2]).all()
+
+
+def test_closed_loop_radii_equal_one_strategy_at_a_time():
+    """The plants sampled once for all strategies: the same radii as one call per
+    strategy, bit for bit."""
+    nts = [fleet.fixed_notches(3, 7400.0, 0.3), fleet.fixed_notches(3, 10050.0, 0.3)]
+    strategies = {"none": [], "one": nts[:1], "two": nts}
+    got = fleet.closed_loop_radii(F1, F2, XI, XI, strategies, estimator_model="printed")
+    for name, pairs in strategies.items():
+        want = fleet.closed_loop_radius(F1, F2, XI, XI, pairs, estimator_model="printed")
+        assert np.array_equal(got[name], want)
+    assert not np.array_equal(got["none"], got["two"])

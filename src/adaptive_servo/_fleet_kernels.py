@@ -34,6 +34,24 @@ def _sign(x):
 
 
 @njit(cache=True)
+def _band(f, mode, width):
+    """[lo, hi): the grid points with abs(f/mode - 1) < width, the same test as the
+    scan over all of ``f``, found by bisection (``f`` ascending, so f/mode - 1 is
+    nondecreasing in rounding too and the band is one run)."""
+    lo, hi = 0, f.size
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if f[mid] / mode - 1 > -width:
+            hi = mid
+        else:
+            lo = mid + 1
+    hi = lo
+    while hi < f.size and abs(f[hi] / mode - 1) < width:
+        hi += 1
+    return lo, hi
+
+
+@njit(cache=True)
 def loop_rows(PC, f, zpow, b, a, mode_hz, fc, pm, gm, peak):
     """Metrics of L = PC * prod_q B_q/A_q per drive (rows of PC), as
     :func:`adaptive_servo.fleet.loop_metrics` computes them, plus the largest gain [dB]
@@ -44,17 +62,24 @@ def loop_rows(PC, f, zpow, b, a, mode_hz, fc, pm, gm, peak):
     """
     n, F = PC.shape
     nq, K = b.shape[0], zpow.shape[1]
+    ascending = True
+    for j in range(F - 1):
+        ascending = ascending and f[j] < f[j + 1]
+    # real coefficients times complex powers, in real arithmetic: the same sums as
+    # complex ones (whose extra products are by zero), without their work
+    zr, zi = np.ascontiguousarray(zpow.real), np.ascontiguousarray(zpow.imag)
     L = np.empty(F, np.complex128)
     for i in range(n):
         for j in range(F):
             v = PC[i, j]
             for q in range(nq):
-                num = 0j
-                den = 0j
+                nr = ni = dr = di = 0.0
                 for m in range(K):
-                    num += b[q, i, m] * zpow[j, m]
-                    den += a[q, i, m] * zpow[j, m]
-                v = v * (num / den)
+                    nr += b[q, i, m] * zr[j, m]
+                    ni += b[q, i, m] * zi[j, m]
+                    dr += a[q, i, m] * zr[j, m]
+                    di += a[q, i, m] * zi[j, m]
+                v = v * (complex(nr, ni) / complex(dr, di))
             L[j] = v
         # logarithms only where a value is used: |L| > 1 is log|L| > 0, and the
         # largest |L| gives the largest gain in dB (log is monotone)
@@ -75,8 +100,9 @@ def loop_rows(PC, f, zpow, b, a, mode_hz, fc, pm, gm, peak):
                 biggest = max(biggest, abs(L[j]))
         gm[i] = -20 * math.log10(biggest) if biggest >= 0 else np.inf
         for k in range(mode_hz.shape[1]):
+            lo, hi = _band(f, mode_hz[i, k], 0.03) if ascending else (0, F)
             biggest = -1.0
-            for j in range(F):
+            for j in range(lo, hi):
                 if abs(f[j] / mode_hz[i, k] - 1) < 0.03:
                     biggest = max(biggest, abs(L[j]))
             peak[i, k] = 20 * math.log10(biggest) if biggest >= 0 else -np.inf

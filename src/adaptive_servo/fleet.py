@@ -158,8 +158,24 @@ def closed_loop_radius(f1_hz, f2_hz, xi1, xi2, notches=(), Ka=paper.KA, Ts=paper
     ``notches``: sequence of (b, a) pairs, each b and a of shape (drives, 3) or (3,);
     ``estimator_model``: the controller's form of eq. (2), "derived" or "printed".
     """
-    M = closed_loop_system(f1_hz, f2_hz, xi1, xi2, notches, Ka, Ts, Td, estimator_model)[0]
-    return population.spectral_radius(M)
+    return closed_loop_radii(f1_hz, f2_hz, xi1, xi2, {0: notches}, Ka, Ts, Td,
+                             estimator_model)[0]
+
+
+def closed_loop_radii(f1_hz, f2_hz, xi1, xi2, strategies, Ka=paper.KA, Ts=paper.TS,
+                      Td=paper.TD, estimator_model="derived"):
+    """:func:`closed_loop_radius` under every notch strategy ({name: notches}), as
+    {name: radius}: the plants are sampled once (three batched matrix exponentials
+    per drive), not once per strategy."""
+    Ka, Ts, Td = _sampling(Ka, Ts, Td)
+    f1_hz, f2_hz = _mode_arrays(f1_hz, f2_hz, xi1, xi2, Ts)
+    instance("strategies", strategies, dict)
+    ctrl = hdd.controller(Ts=Ts, Td=Td, Ka=Ka, estimator_model=estimator_model)
+    plant = _sampled_plant(f1_hz, f2_hz, xi1, xi2, Ka, Ts, Td)
+    n = len(f1_hz)
+    return {name: population.spectral_radius(population.closed_loop(
+                plant, with_notches(ctrl, notches, n, Ts))[0])
+            for name, notches in strategies.items()}
 
 
 def loop_metrics(L, f_hz):
@@ -359,16 +375,17 @@ def evaluate(plants, controller, strategies, f_hz, chunk=1000):
                                      f"or ({n}, k), got {np.shape(x)}")
     zinv = np.exp(-2j * np.pi * f * Ts)
     # per strategy, once: the product of the notches every drive shares (applied to the
-    # loop gain directly) and the per-drive notches as (drives, k) arrays (to the kernel)
+    # loop gain directly; None if there is none) and the per-drive notches as
+    # (drives, k) arrays (to the kernel)
     shared, full = {}, {}
     for name, pairs in strategies.items():
-        shared[name], full[name] = np.ones_like(zinv), []
+        shared[name], full[name] = None, []
         for b, a in pairs:
             full[name].append((np.broadcast_to(b, (n, np.shape(b)[-1])),
                                np.broadcast_to(a, (n, np.shape(a)[-1]))))
             if _shared(b) and _shared(a):
-                shared[name] = shared[name] * filter_response(*(x[0] for x in full[name][-1]),
-                                                              f, Ts)
+                h = filter_response(*(x[0] for x in full[name][-1]), f, Ts)
+                shared[name] = h if shared[name] is None else shared[name] * h
     for lo in range(0, n, chunk):
         part = plants.rows(lo, lo + chunk)
         m = len(part)
@@ -378,7 +395,8 @@ def evaluate(plants, controller, strategies, f_hz, chunk=1000):
             own = [r for r, (b, a) in zip(rows, pairs) if not (_shared(b) and _shared(a))]
             c = cols[name]
             out = [np.empty(m), np.empty(m), np.empty(m), np.empty((m, modes.shape[1]))]
-            loop_rows(np.ascontiguousarray(PC * shared[name]), f, *_stacked(own, m, zinv),
+            L = PC if shared[name] is None else PC * shared[name]
+            loop_rows(np.ascontiguousarray(L), f, *_stacked(own, m, zinv),
                       np.ascontiguousarray(modes[lo:lo + m]), *out)
             for key, v in zip(("fc_hz", "pm_deg", "gm_db", "peak_db"), out):
                 c[key].append(v)
