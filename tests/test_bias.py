@@ -51,6 +51,35 @@ def test_noise_alone_splits_the_expected_autocorrelation():
     assert 0.0 < share < 0.1
 
 
+
+def _full_scan_inverse(lam, sc, mode_index, damping, noise):
+    """mode_for_lambda_star as it was: response_hz at all 25 scan points (reference)."""
+    from scipy.optimize import brentq
+    fixed = bias._fixed_parts(sc, noise, 1 << 13)
+
+    def gap(f_hz):
+        modes = list(sc.modes)
+        modes[mode_index] = (f_hz, damping)
+        acf = bias._autocorrelation(R(sc, modes=tuple(modes)), np.arange(2), 1.0, fixed)
+        return acf[1] / acf[0] - lam
+    tones = np.asarray(sc.tones_hz)
+    grid = np.linspace(0.85 * tones.min(), min(1.15 * tones.max(), 0.49 / sc.Ts), 25)
+    values = np.array([gap(f) for f in grid])
+    i = np.nonzero(np.sign(values[:-1]) != np.sign(values[1:]))[0]
+    return float(brentq(gap, grid[i[0]], grid[i[0] + 1], xtol=0.01)) if i.size else np.nan
+
+
+@pytest.mark.parametrize("mode_index, damping, noise", [(0, 0.03, True), (0, 0.1, False),
+                                                        (1, 0.01, True)])
+def test_mode_for_lambda_star_scan_finds_the_full_scans_answer(mode_index, damping, noise):
+    """The scan stops early and reads signs off the Schur-form response; the answer is
+    the full response_hz scan's to the last bit (NaN where that is NaN)."""
+    lam = (paper.LAMBDA_STAR_MODE1, paper.LAMBDA_STAR_MODE2)[mode_index]
+    sc = (experiment.MODE1, experiment.MODE2)[mode_index]
+    got = bias.mode_for_lambda_star(lam, sc, mode_index, damping=damping, noise=noise)
+    want = _full_scan_inverse(lam, sc, mode_index, damping, noise)
+    assert got == want or (np.isnan(got) and np.isnan(want))
+
 @pytest.mark.parametrize("call, fragment", [
     (lambda: bias.tone_set(7500.0, 1000.0, 30.0), "width_hz must be a whole multiple"),
     (lambda: bias.tone_set(7500.0, -1.0, 50.0), "width_hz must be > 0"),

@@ -15,6 +15,7 @@ import numpy as np
 from scipy import signal
 
 from . import estimator, experiment, hdd, lti
+from ._fast_response import grid_response
 from ._checks import below_nyquist, count, finite, finite_array, in_range, instance, positive
 from .experiment import PES_COUNTS_PER_UNIT, Run, predicted_lambda_star
 
@@ -123,10 +124,10 @@ def _fixed_parts(scenario, noise, grid):
     return tones, w, f, C, H, phi
 
 
-def _autocorrelation(scenario, lags, amplitude, fixed):
+def _autocorrelation(scenario, lags, amplitude, fixed, response=lti.response_hz):
     """Expected R(lags) of ``scenario`` from its :func:`_fixed_parts` ``fixed``."""
     tones, w, f, C, H, phi = fixed
-    P = lti.response_hz(hdd.plant(scenario.modes, Ts=scenario.Ts), f)
+    P = response(hdd.plant(scenario.modes, Ts=scenario.Ts), f)
     gain = np.abs(P / (1 + C * P) * H)                                          # abs(P S H)
     a = amplitude * PES_COUNTS_PER_UNIT * gain[:tones.size]
     R = 0.5 * (a**2) @ np.cos(np.outer(2 * np.pi * tones * scenario.Ts, lags))
@@ -227,20 +228,23 @@ def mode_for_lambda_star(lam, scenario, mode_index, *, damping=None, noise=True,
 
     fixed, lags = _fixed_parts(scenario, noise, 1 << 13), np.arange(2)  # modes only move
 
-    seen = {}          # brentq starts at the bracket's ends, which the scan has seen
+    def gap(f_hz, response=lti.response_hz):
+        modes = list(scenario.modes)
+        modes[mode_index] = (f_hz, z)
+        sc = dataclasses.replace(scenario, modes=tuple(modes))
+        R = _autocorrelation(sc, lags, 1.0, fixed, response)
+        return R[1] / R[0] - lam
 
-    def gap(f_hz):
-        if f_hz not in seen:
-            modes = list(scenario.modes)
-            modes[mode_index] = (f_hz, z)
-            sc = dataclasses.replace(scenario, modes=tuple(modes))
-            R = _autocorrelation(sc, lags, 1.0, fixed)
-            seen[f_hz] = R[1] / R[0] - lam
-        return seen[f_hz]
+    def scan_sign(f_hz):
+        # the scan reads only signs: the Schur-form plant response (1e-13 relative)
+        # decides them, response_hz wherever the gap is that close to zero
+        v = gap(f_hz, grid_response)
+        return np.sign(v if abs(v) > 1e-8 else gap(f_hz))
     grid = np.linspace(lo, hi, 25)
-    # the first sign change is the answer's bracket: the scan stops there
-    for i in range(grid.size - 1):
-        if np.sign(gap(grid[i])) != np.sign(gap(grid[i + 1])):
+    signs = [scan_sign(grid[0])]
+    for i in range(grid.size - 1):     # the first sign change brackets the answer
+        signs.append(scan_sign(grid[i + 1]))
+        if signs[i] != signs[i + 1]:
             return float(brentq(gap, grid[i], grid[i + 1], xtol=0.01))
     return float("nan")
 
