@@ -66,3 +66,14 @@ def test_paper_loop_is_the_loop_of_hdd():
                        rtol=1e-9)
     printed = hdd.paper_loop(estimator_model="printed")
     assert abs(printed.margins().crossover_hz - loop.margins().crossover_hz) > 20.0
+
+
+def test_response_in_blocks_is_response_hz_to_the_last_bit(paper_loop):
+    """Loop.response splits long grids into blocks of 512 frequencies; every solve is
+    its own, so the numbers are response_hz's exactly (1300 points: three blocks)."""
+    f = np.geomspace(10.0, 0.49 / TS, 1300)
+    for of in ("open_loop", "excitation_to_pes"):
+        system = getattr(paper_loop, of)()
+        assert np.array_equal(paper_loop.response(f, of), lti.response_hz(system, f))
+    with pytest.raises(ValueError, match="f_hz"):
+        paper_loop.response(np.full(600, np.nan))
