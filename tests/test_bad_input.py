@@ -142,6 +142,7 @@ CASES = [
     (fleet.with_notches, (hdd.controller(), [], 0), {}, ValueError, "n must be an integer in"),
     (fleet.fixed_notches, (0, 7400.0, 0.3), {}, ValueError, "n must be an integer in"),
     (fleet.evaluate, (fleet.draw(2).plants(), hdd.controller(), {}, [100.0, 200.0]), {"chunk": 0}, ValueError, "chunk must be an integer in"),
+    (fleet.evaluate, (fleet.draw(2).plants(), hdd.controller(), {}, [100.0, 200.0]), {"radius": 1}, TypeError, "radius must be True or False"),
     (fleet.margin_loss, (fleet.LoopMetrics(ONE, ONE, ONE, np.ones((1, 2)), np.ones(1, bool)),), {"pm_min_deg": 95.0}, ValueError, "pm_min_deg must lie in"),
     # fxlms
     (fxlms.second_order, (0.7, 0.0), {}, ValueError, "fn_hz must be > 0"),
@@ -225,6 +226,8 @@ CASES = [
     (population.closed_loop, ((np.eye(2), np.ones(2), np.ones(2)), hdd.controller()), {},
      ValueError, "plant_arrays must be A"),
     (population.spectral_radius, (np.full((1, 2, 2), NAN),), {}, ValueError, "M must be a finite"),
+    (population.is_stable, (np.full((1, 2, 2), NAN),), {}, ValueError, "M must be a finite"),
+    (population.is_stable, (np.full((1, 2, 2), 0.3),), {"margin": 0.7}, ValueError, "margin must lie in"),
     (fxlms.relative_rms, ([1.0, 2.0], [1.0]), {}, ValueError, "H must have the shape of reference"),
     (fxlms.fit_candidates, ([1.0, 2.0], [1.0, 1.0], 1 / 600), {}, ValueError,
      "f_lo_hz must leave at least 3 points"),

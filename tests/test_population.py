@@ -127,3 +127,57 @@ def test_real_block_form_equals_complex_modal_form(drives):
                        population.closed_loop_radius(mixed, ctrl), rtol=1e-12)
     f = np.linspace(100.0, 11000.0, 50)
     assert np.allclose(population.response(plants, f), population.response(mixed, f), rtol=1e-12)
+
+
+def _closed_loops(drives, notches):
+    f1, f2, xi1, xi2 = drives
+    plants = population.from_product(np.column_stack([f1, f2]), np.column_stack([xi1, xi2]),
+                                     paper.KA, TS, TD)
+    ctrl = fleet.with_notches(hdd.controller(), notches, len(f1), TS)
+    return population.closed_loop(population.state_space(plants), ctrl)[0]
+
+
+def test_compiled_qr_radius_equals_lapack_on_badly_scaled_loops(drives):
+    """The closed loops mix entries of 1e8 and 1e-6 (unbalanced QR was 1e-5 off in
+    radius); rescaled by a further 1e+-6 they must still give LAPACK's radii."""
+    from adaptive_servo._fleet_kernels import qr_radius
+    nts = [fleet.fixed_notches(40, f, 0.3) for f in (7400.0, 10050.0)]
+    for M in (_closed_loops(drives, []), _closed_loops(drives, nts)):
+        d = 10.0 ** np.linspace(-6, 6, M.shape[1])
+        for A in (M, M * d[None, :, None] / d[None, None, :]):
+            got = np.empty(len(A))
+            qr_radius(np.ascontiguousarray(A), got)
+            assert np.allclose(got, population.spectral_radius(A), rtol=0, atol=1e-11)
+
+
+def test_is_stable_gives_lapacks_verdict_also_at_the_unit_circle(drives):
+    """Loops scaled to radius 1 -+ 1e-9 (LAPACK decides: inside the margin) and
+    1 -+ 1e-3 (the compiled QR decides); a complex batch goes to LAPACK."""
+    M = _closed_loops(drives, [])
+    rho = population.spectral_radius(M)
+    for step in (-1e-3, -1e-9, 1e-9, 1e-3):
+        A = M / rho[:, None, None] * (1 + step)
+        want = population.spectral_radius(A) < 1
+        assert np.array_equal(population.is_stable(A), want)
+        assert np.all(want == (step < 0))
+    C = M.astype(complex) * np.exp(0.3j)
+    assert np.array_equal(population.is_stable(C), population.spectral_radius(C) < 1)
+    assert population.is_stable(np.full((1, 2, 2), 0.3)).tolist() == [True]
+    assert population.is_stable(np.full((1, 2, 2), 0.6)).tolist() == [False]
+
+
+def test_evaluate_without_radius_gives_the_same_verdicts(drives):
+    f1, f2, xi1, xi2 = drives
+    plants = population.from_product(np.column_stack([f1, f2]), np.column_stack([xi1, xi2]),
+                                     paper.KA, TS, TD)
+    nts = {"none": [], "fixed": [fleet.fixed_notches(40, f, 0.3) for f in (7400.0, 10050.0)]}
+    grid = np.linspace(100.0, 11000.0, 200)
+    full = fleet.evaluate(plants, hdd.controller(), nts, grid, chunk=15)
+    fast = fleet.evaluate(plants, hdd.controller(), nts, grid, chunk=15, radius=False)
+    for name in nts:
+        assert fast[name].radius is None and full[name].radius is not None
+        assert np.array_equal(fast[name].stable, full[name].radius < 1)
+        assert 0 < full[name].stable.sum() < 40 or name == "fixed"
+        for key in ("fc_hz", "pm_deg", "gm_db", "peak_db"):
+            assert np.array_equal(getattr(fast[name], key), getattr(full[name], key),
+                                  equal_nan=True)

@@ -345,7 +345,7 @@ class LoopMetrics:
                            None if self.radius is None else self.radius[:n])
 
 
-def evaluate(plants, controller, strategies, f_hz, chunk=1000):
+def evaluate(plants, controller, strategies, f_hz, chunk=1000, radius=True):
     """:class:`LoopMetrics` of every drive of ``plants`` with ``controller`` under every
     notch strategy.
 
@@ -354,7 +354,9 @@ def evaluate(plants, controller, strategies, f_hz, chunk=1000):
     notch arrays of shape (drives, k) or (k,), placed between controller and plant.  Each
     chunk's plant responses on the grid ``f_hz`` are computed once and shared by the
     strategies; stability comes from the eigenvalues of the interconnection
-    (:func:`adaptive_servo.population.closed_loop_radius`, kept as ``radius``).  Returns
+    (:func:`adaptive_servo.population.closed_loop_radius`, kept as ``radius``).  With
+    ``radius=False`` the verdicts are :func:`adaptive_servo.population.is_stable`'s
+    (the same, at about half the cost) and no radius is kept (None).  Returns
     {name: LoopMetrics}.
     """
     population._check_controller(controller, instance("plants", plants, population.ModalPlants).Ts)
@@ -363,6 +365,8 @@ def evaluate(plants, controller, strategies, f_hz, chunk=1000):
         raise ValueError(f"f_hz must hold at least 2 frequencies, got {f.size}")
     instance("strategies", strategies, dict)
     chunk = count("chunk", chunk, 1, 10**6)
+    if not isinstance(radius, (bool, np.bool_)):
+        raise TypeError(f"radius must be True or False, got {radius!r:.60}")
     n, Ts = len(plants), plants.Ts
     C = response_hz(controller, f)
     modes = plants.mode_hz
@@ -401,9 +405,13 @@ def evaluate(plants, controller, strategies, f_hz, chunk=1000):
             for key, v in zip(("fc_hz", "pm_deg", "gm_db", "peak_db"), out):
                 c[key].append(v)
             ctrl = with_notches(controller, rows, m, Ts)
-            c["radius"].append(population.closed_loop_radius(part, ctrl))
-            c["stable"].append(c["radius"][-1] < 1)
-    return {name: LoopMetrics(**{k: np.concatenate(v) for k, v in c.items()})
+            if radius:
+                c["radius"].append(population.closed_loop_radius(part, ctrl))
+                c["stable"].append(c["radius"][-1] < 1)
+            else:
+                c["stable"].append(population.is_stable(population.closed_loop(
+                    population.state_space(part), ctrl)[0]))
+    return {name: LoopMetrics(**{k: np.concatenate(v) if v else None for k, v in c.items()})
             for name, c in cols.items()}
 
 

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import control
 import numpy as np
 
-from ._fleet_kernels import modal_rows
+from ._fleet_kernels import modal_rows, qr_radius
 from ._checks import finite_array, in_range, instance, positive, system
 from .lti import ss_arrays
 
@@ -313,6 +313,30 @@ def spectral_radius(M):
         raise ValueError(f"M must be a finite batch of square matrices (n, m, m), got shape "
                          f"{M.shape}")
     return np.max(np.abs(np.linalg.eigvals(M)), axis=1)
+
+
+def is_stable(M, margin=1e-6):
+    """Spectral radius < 1 of each matrix of a batch (n, m, m): the verdict of
+    ``spectral_radius(M) < 1`` at about half its cost.  The radii come from a compiled
+    QR (balanced, Hessenberg, Francis double shift: no LAPACK call per matrix); where
+    one lies within ``margin`` of 1, or QR did not converge, or M is complex, LAPACK's
+    radius decides.  Both are backward stable: on the study_fleet closed loops their
+    radii agree to 1.2e-12 (its worst, an ill-conditioned mode), far inside the margin.
+    """
+    M = np.asarray(M)
+    margin = in_range("margin", margin, 0.0, 0.5, low_open=True)
+    if M.dtype.kind not in "biufc":
+        raise TypeError(f"M must be a numeric batch of square matrices, got dtype {M.dtype}")
+    if M.ndim != 3 or M.shape[1] != M.shape[2] or not np.isfinite(M).all():
+        raise ValueError(f"M must be a finite batch of square matrices (n, m, m), got shape "
+                         f"{M.shape}")
+    rho = np.full(M.shape[0], -1.0)
+    if M.dtype.kind != "c" and M.shape[1] > 0:
+        qr_radius(np.ascontiguousarray(M, float), rho)
+    near = (rho < 0) | (np.abs(rho - 1) < margin)
+    if near.any():
+        rho[near] = spectral_radius(M[near])
+    return rho < 1
 
 
 def closed_loop_radius(plants, controller):

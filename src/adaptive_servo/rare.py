@@ -321,7 +321,9 @@ def failures(pop, x, f_hz, controller=None, gm_min_db=3.0, pm_min_deg=30.0, chun
     out = {}
     if inside.any():
         plants = pop.fleet(x[inside]).plants()
-        res = fleet.evaluate(plants, C0, paper1_strategies(plants, C0), f_hz, chunk)
+        # verdicts only (no radius kept): the compiled QR decides, at half the cost
+        res = fleet.evaluate(plants, C0, paper1_strategies(plants, C0), f_hz, chunk,
+                             radius=False)
     for name in ("no notch", "fixed, ξ = 0.3", "fixed wide, ξ = 1", "adaptive (paper's λ*)",
                  "adaptive (corrected)"):
         flags = {e: np.zeros(len(x), bool) for e in EVENTS}
