@@ -29,6 +29,14 @@ def test_grid_response_matches_response_hz(name):
     assert np.max(np.abs(grid_response(L, f) / exact - 1)) < 1e-8
 
 
+def test_unrefined_grid_response_of_the_plant():
+    """bias's scan skips the refinement: the plant's A is well scaled (worst seen
+    7e-14 over the inverse searches' grid); 1e-12 leaves the sign test (1e-8) room."""
+    P = hdd.plant(((7000.0, 0.005), (10050.0, 0.03)))
+    f = (np.arange(4096) + 0.5) * 0.5 / paper.TS / 4096
+    assert np.max(np.abs(grid_response(P, f, refine=False) / response_hz(P, f) - 1)) < 1e-12
+
+
 def test_grid_response_of_a_static_gain():
     import control
     K = control.ss([], [], [], [[2.5]], paper.TS)

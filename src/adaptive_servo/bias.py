@@ -104,6 +104,13 @@ def _controller(Ts):
     return hdd.controller(Ts=Ts)
 
 
+@functools.lru_cache(maxsize=64)
+def _plant(modes, Ts):
+    # an inverse search asks for the same plants again: its noisy and noise-free
+    # variants scan one grid, and brentq starts at two scanned points
+    return hdd.plant(modes, Ts=Ts)
+
+
 def _fixed_parts(scenario, noise, grid):
     """What :func:`expected_autocorrelation` needs that does not depend on the modes:
     the frequencies (tones, then the noise grid's midpoints), C and H_BPF there, and the
@@ -127,7 +134,7 @@ def _fixed_parts(scenario, noise, grid):
 def _autocorrelation(scenario, lags, amplitude, fixed, response=lti.response_hz):
     """Expected R(lags) of ``scenario`` from its :func:`_fixed_parts` ``fixed``."""
     tones, w, f, C, H, phi = fixed
-    P = response(hdd.plant(scenario.modes, Ts=scenario.Ts), f)
+    P = response(_plant(hdd._check_modes(scenario.modes), float(scenario.Ts)), f)
     gain = np.abs(P / (1 + C * P) * H)                                          # abs(P S H)
     a = amplitude * PES_COUNTS_PER_UNIT * gain[:tones.size]
     R = 0.5 * (a**2) @ np.cos(np.outer(2 * np.pi * tones * scenario.Ts, lags))
@@ -236,9 +243,9 @@ def mode_for_lambda_star(lam, scenario, mode_index, *, damping=None, noise=True,
         return R[1] / R[0] - lam
 
     def scan_sign(f_hz):
-        # the scan reads only signs: the Schur-form plant response (1e-13 relative)
-        # decides them, response_hz wherever the gap is that close to zero
-        v = gap(f_hz, grid_response)
+        # the scan reads only signs: the Schur-form plant response (1e-14 relative)
+        # decides them, response_hz wherever the gap is within 1e-8 of zero
+        v = gap(f_hz, functools.partial(grid_response, refine=False))
         return np.sign(v if abs(v) > 1e-8 else gap(f_hz))
     grid = np.linspace(lo, hi, 25)
     signs = [scan_sign(grid[0])]
