@@ -51,6 +51,15 @@ def test_margin_response_uses_response_hz_near_decisions():
     assert near.any() and np.all(fast[near] == exact[near])
 
 
+def test_margin_response_falls_back_when_the_fast_grid_is_off(monkeypatch):
+    import adaptive_servo._fast_response as fast_response
+    L = hdd.paper_loop().open_loop()
+    f = np.geomspace(10.0, 0.5 / L.dt * (1 - 1e-6), 4000)
+    wrong = lambda sys, f_hz: response_hz(sys, f_hz) * np.where(f_hz > 3e3, -1.0, 1.0)
+    monkeypatch.setattr(fast_response, "grid_response", wrong)
+    assert np.array_equal(margin_response(L, f), response_hz(L, f))
+
+
 def _old_margin_frequencies(L):
     """The margins' scan as it was, on response_hz at every grid point (reference)."""
     f = np.geomspace(10.0, 0.5 / L.dt * (1 - 1e-6), 4000)

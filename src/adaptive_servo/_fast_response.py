@@ -55,6 +55,12 @@ def margin_response(loop, f_hz, tol=1e-6):
     there a margin's sign decision could depend on the last digits."""
     f = finite_array("f_hz", f_hz, ndim=1)
     L = grid_response(loop, f)
+    # a loop this method handles badly must not hand wrong signs to the scan: sampled
+    # against response_hz, any disagreement beyond tol sends the whole grid there
+    probe = np.unique(np.linspace(0, f.size - 1, min(f.size, 16)).astype(int))
+    exact = response_hz(loop, f[probe])
+    if np.any(np.abs(L[probe] - exact) > tol * np.abs(exact)):
+        return response_hz(loop, f)
     near = (np.abs(np.log(np.abs(L))) < tol) | (np.abs(L.imag) < tol * np.abs(L))
     if near.any():
         L[near] = response_hz(loop, f[near])
