@@ -190,3 +190,21 @@ def test_closed_loop_radii_equal_one_strategy_at_a_time():
         want = fleet.closed_loop_radius(F1, F2, XI, XI, pairs, estimator_model="printed")
         assert np.array_equal(got[name], want)
     assert not np.array_equal(got["none"], got["two"])
+
+
+def test_notches_from_lambda_equal_notch_from_lambda_bit_for_bit():
+    """The whole array at once, against one notch.from_lambda per drive."""
+    rng = np.random.default_rng(5)
+    lam = np.concatenate([rng.uniform(-1, 1, 500), [-0.999999, 0.0, 0.999999]])
+    for depth_db, xi in ((paper.NOTCH_DEPTH_DB, paper.NOTCH_XI), (-40.0, 1.0)):
+        b, a = fleet.notches_from_lambda(lam, depth_db, xi)
+        ref = [notch.from_lambda(float(l), TS, depth_db, xi) for l in lam]
+        assert np.array_equal(b, [r[0] for r in ref])
+        assert np.array_equal(a, [r[1] for r in ref])
+    assert fleet.notches_from_lambda(0.3)[0].shape == (1, 3)
+    with pytest.raises(ValueError, match="lam must lie in"):
+        fleet.notches_from_lambda([0.2, 1.0, 0.3])
+    with pytest.raises(ValueError, match="xi must be > 0"):
+        fleet.notches_from_lambda([0.2], xi=0.0)
+    with pytest.raises(ValueError, match="lam must hold at least one"):
+        fleet.notches_from_lambda([])

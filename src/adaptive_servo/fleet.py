@@ -171,11 +171,9 @@ def closed_loop_radii(f1_hz, f2_hz, xi1, xi2, strategies, Ka=paper.KA, Ts=paper.
     f1_hz, f2_hz = _mode_arrays(f1_hz, f2_hz, xi1, xi2, Ts)
     instance("strategies", strategies, dict)
     ctrl = hdd.controller(Ts=Ts, Td=Td, Ka=Ka, estimator_model=estimator_model)
-    plant = _sampled_plant(f1_hz, f2_hz, xi1, xi2, Ka, Ts, Td)
-    n = len(f1_hz)
+    plant, n = _sampled_plant(f1_hz, f2_hz, xi1, xi2, Ka, Ts, Td), len(f1_hz)
     return {name: population.spectral_radius(population.closed_loop(
-                plant, with_notches(ctrl, notches, n, Ts))[0])
-            for name, notches in strategies.items()}
+        plant, with_notches(ctrl, notches, n, Ts))[0]) for name, notches in strategies.items()}
 
 
 def loop_metrics(L, f_hz):
@@ -217,8 +215,18 @@ def controller_response(f_hz, Ts=paper.TS, Td=paper.TD, estimator_model="derived
 def notches_from_lambda(lam, depth_db=paper.NOTCH_DEPTH_DB, xi=paper.NOTCH_XI, Ts=paper.TS):
     """(b, a) arrays (drives, 3) of the notches (61) for an array of lambda*."""
     lam = np.atleast_1d(finite_array("lam", lam, ndim=(0, 1)))
-    pairs = [notch.from_lambda(float(l), Ts, depth_db, xi) for l in lam]
-    return np.array([p[0] for p in pairs]), np.array([p[1] for p in pairs])
+    if lam.size == 0:
+        raise ValueError("lam must hold at least one lambda*, got an empty array")
+    # notch.from_lambda validates (on the first lam outside (-1, 1), if any); its
+    # operations of (61), in its order, on the whole array give its numbers bit for bit
+    bad = np.nonzero(~((lam > -1) & (lam < 1)))[0]
+    notch.from_lambda(float(lam[bad[0] if bad.size else 0]), Ts, depth_db, xi)
+    depth, xi = 10.0 ** (float(depth_db) / 20.0), float(xi)
+    s = np.sqrt(1 - lam * lam)
+    den = 1 + xi * s
+    b = np.column_stack([1 + xi * depth * s, -2 * lam, 1 - xi * depth * s]) / den[:, None]
+    a = np.column_stack([np.ones_like(lam), -2 * lam / den, (1 - xi * s) / den])
+    return b, a
 
 
 # --- a drawn fleet and the notch strategies evaluated on it ------------------------------
