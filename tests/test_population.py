@@ -181,3 +181,21 @@ def test_evaluate_without_radius_gives_the_same_verdicts(drives):
         for key in ("fc_hz", "pm_deg", "gm_db", "peak_db"):
             assert np.array_equal(getattr(fast[name], key), getattr(full[name], key),
                                   equal_nan=True)
+
+
+
+def test_response_rounds_as_the_numpy_form():
+    """The compiled rigid-body and integrator terms against the numpy arrays they
+    replaced, bit for bit (a plant without modes: those terms alone)."""
+    rng = np.random.default_rng(6)
+    rigid, integ = rng.uniform(1e6, 1e9, 7), rng.uniform(-1e4, 1e4, 7)
+    none = np.zeros((7, 0), complex)
+    f = np.linspace(0.5, 11000.0, 333)
+    for Td in (0.0, TD):
+        plants = population.ModalPlants(rigid, integ, none, none, TS, Td)
+        zinv = np.exp(-2j * np.pi * f * TS)[None, :]
+        num = (((TS - Td) ** 2 / 2 * zinv + (2 * TS - Td) * Td / 2 * zinv**2) * (1 - zinv)
+               + TS * zinv * ((TS - Td) * zinv + Td * zinv**2))
+        want = (rigid[:, None] * num / (1 - zinv) ** 2
+                + integ[:, None] * ((TS - Td) * zinv + Td * zinv**2) / (1 - zinv))
+        assert np.array_equal(population.response(plants, f), want)

@@ -1,11 +1,12 @@
 """Compiled inner loops of the fleet engine: a whole fleet's responses and loop metrics
 without (drives x frequencies) temporaries.
 
-The numpy forms (:func:`adaptive_servo.population.response`,
-:func:`adaptive_servo.fleet.loop_metrics`) stay the reference; tests hold these
-kernels to them.  A drive's loop gain is built, measured and dropped one row at a time,
-so 10,000 drives x 1,500 frequencies x 8 notch strategies cost a few seconds instead of
-allocating gigabytes of complex arrays.
+The numpy forms (the arrays population.response was built from,
+:func:`adaptive_servo.fleet.loop_metrics`, numpy.linalg.eigvals) stay the reference;
+tests hold these kernels to them.  A drive's loop gain is built, measured and dropped
+one row at a time, so 10,000 drives x 1,500 frequencies x 8 notch strategies cost a few
+seconds instead of allocating gigabytes of complex arrays; a closed loop's radius costs
+one compiled QR instead of a LAPACK call.
 """
 
 import math
@@ -15,9 +16,26 @@ from numba import njit
 
 
 @njit(cache=True)
-def modal_rows(lam, g0, g1, zinv, out):
-    """out[i, j] += sum_k (g0 z^-1 + g1 z^-2) / (1 - lam z^-1) over the modal terms k
-    of drive i, at z^-1 = zinv[j] (the ZOH-with-delay terms of population.response)."""
+def _real_times_over(r, x, y):
+    """(r x) / y for real r and complex x, y, rounded as numpy rounds the arrays
+    ``r[:, None] * x / y``: real times complex is two products, and its complex
+    division scales by the reciprocal of Smith's denominator (numba divides by it)."""
+    ar, ai, c, d = r * x.real, r * x.imag, y.real, y.imag
+    if abs(c) >= abs(d):
+        rat = d / c
+        scl = 1.0 / (c + d * rat)
+        return complex((ar + ai * rat) * scl, (ai - ar * rat) * scl)
+    rat = c / d
+    scl = 1.0 / (d + c * rat)
+    return complex((ar * rat + ai) * scl, (ai * rat - ar) * scl)
+
+
+@njit(cache=True)
+def plant_rows(rigid, integ, num2, den2, num1, den1, lam, g0, g1, zinv, out):
+    """out[i, j] = rigid num2/den2 + integ num1/den1 + sum_k (g0 z^-1 + g1 z^-2) /
+    (1 - lam z^-1) over the modal terms k of drive i, at z^-1 = zinv[j] (the
+    ZOH-with-delay terms of population.response; num2, den2, num1, den1 are the
+    rigid body's and the integrator's, per frequency)."""
     n, m = lam.shape
     for i in range(n):
         for j in range(zinv.size):
@@ -25,7 +43,8 @@ def modal_rows(lam, g0, g1, zinv, out):
             acc = 0j
             for k in range(m):
                 acc += (g0[i, k] * zi + g1[i, k] * zi * zi) / (1 - lam[i, k] * zi)
-            out[i, j] += acc
+            out[i, j] = (_real_times_over(rigid[i], num2[j], den2[j])
+                         + _real_times_over(integ[i], num1[j], den1[j])) + acc
 
 
 @njit(cache=True)

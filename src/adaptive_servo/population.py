@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import control
 import numpy as np
 
-from ._fleet_kernels import modal_rows, qr_radius
+from ._fleet_kernels import plant_rows, qr_radius
 from ._checks import finite_array, in_range, instance, positive, system
 from .lti import ss_arrays
 
@@ -164,12 +164,15 @@ def response(plants, f_hz):
     b0 = np.array([(Ts - Td) ** 2 / 2, Ts - Td])
     b1 = np.array([(2 * Ts - Td) * Td / 2, Td])
     num = (b0[0] * zinv + b1[0] * zinv**2) * (1 - zinv) + Ts * zinv * (b0[1] * zinv + b1[1] * zinv**2)
-    rigid = plants.rigid[:, None] * num / (1 - zinv) ** 2
-    integ = plants.integrator[:, None] * ((Ts - Td) * zinv + Td * zinv**2) / (1 - zinv)
-    out = np.ascontiguousarray(rigid + integ, complex)
-    # the modal terms row by row, compiled: no (drives, terms, frequencies) temporary
-    modal_rows(np.ascontiguousarray(lam), np.ascontiguousarray(g0), np.ascontiguousarray(g1),
-               np.ascontiguousarray(zinv[0]), out)
+    # rigid/s^2 and integrator/s: numerators and denominators per frequency, the
+    # terms of each drive and its modal sum compiled (no (drives, frequencies) or
+    # (drives, terms, frequencies) temporary; rounded as rigid[:, None] * num / den)
+    num1 = (Ts - Td) * zinv + Td * zinv**2
+    out = np.empty((len(plants), f.size), complex)
+    c = np.ascontiguousarray
+    plant_rows(c(plants.rigid, float), c(plants.integrator, float), c(num[0]),
+               c(((1 - zinv) ** 2)[0]), c(num1[0]), c((1 - zinv)[0]), c(lam), c(g0), c(g1),
+               c(zinv[0]), out)
     return out
 
 
