@@ -83,7 +83,11 @@ def _numeric_array(name, values, dtype, ndim, check_finite):
         raise ValueError(f"{name} must have ndim in {tuple(np.atleast_1d(ndim))}, "
                          f"got shape {arr.shape}")
     if check_finite and not np.isfinite(arr).all():
-        raise ValueError(f"{name} must contain only finite values (no NaN or inf)")
+        first = int(np.flatnonzero(~np.isfinite(arr))[0])
+        where = f" at index {np.unravel_index(first, arr.shape)}" if arr.ndim > 1 else \
+            f" at index {first}" if arr.ndim == 1 else ""
+        raise ValueError(f"{name} must contain only finite values (no NaN or inf), got "
+                         f"{arr.flat[first]}{where}")
     return arr
 
 
@@ -141,7 +145,7 @@ def system(name, sys, Ts=None, *, siso=True):
 
 def filter_pair(name, pair):
     """A filter (b, a) in powers of z^-1: two finite 1-D coefficient arrays, a[0] != 0."""
-    if isinstance(pair, (str, bytes)) or np.ndim(pair) == 0 and not isinstance(pair, tuple):
+    if isinstance(pair, (str, bytes)) or not hasattr(pair, "__len__"):
         raise TypeError(f"{name} must be a pair (b, a) of coefficient arrays, got {pair!r:.60}")
     try:
         b, a = pair
@@ -152,6 +156,39 @@ def filter_pair(name, pair):
     if b.size == 0 or a.size == 0 or a[0] == 0:
         raise ValueError(f"{name} must have nonempty b and a with a[0] != 0, got {pair!r:.60}")
     return b, a
+
+
+def finite_vector(name, values, size):
+    """A finite 1-D array of exactly ``size`` values (gains, a (low, high) range)."""
+    v = finite_array(name, values, ndim=1)
+    if v.shape != (size,):
+        raise ValueError(f"{name} must hold {size} values, got shape {v.shape}")
+    return v
+
+
+def notch_list(name, notches, *, batched=False):
+    """A sequence of filters (b, a) in powers of z^-1, as a tuple of (b, a) arrays.
+
+    Each b and a is finite and 1-D, or with ``batched`` also (drives, k), one row per
+    drive; a[..., 0] != 0.  Errors name the entry, e.g. ``notches[1] a``."""
+    if isinstance(notches, (str, bytes)) or not hasattr(notches, "__iter__"):
+        raise TypeError(f"{name} must be a sequence of (b, a) pairs, got {notches!r:.60}")
+    pairs = []
+    for i, pair in enumerate(notches):
+        where = f"{name}[{i}]"
+        if isinstance(pair, (str, bytes)) or not hasattr(pair, "__len__") or len(pair) != 2:
+            raise ValueError(f"{where} must be a (b, a) pair of coefficient arrays, got "
+                             f"{pair!r:.60} (a single notch goes in a list: [(b, a)])")
+        b, a = (finite_array(f"{where} {label}", x) for label, x in zip("ba", pair))
+        for label, x in (("b", b), ("a", a)):
+            if x.ndim not in ((1, 2) if batched else (1,)) or x.shape[-1] == 0:
+                raise ValueError(f"{where} {label} must be a nonempty "
+                                 f"{'(k,) or (drives, k)' if batched else '1-D'} array, "
+                                 f"got shape {x.shape}")
+        if np.any(a[..., 0] == 0):
+            raise ValueError(f"{where} a[0] must be nonzero (powers of z^-1), got {a!r:.60}")
+        pairs.append((b, a))
+    return tuple(pairs)
 
 
 def instance(name, value, cls):

@@ -7,6 +7,7 @@ result.  The paper gives neither its DSP units nor its noise, so this module sta
 them (:data:`PES_COUNTS_PER_UNIT`, :class:`Noise`) and every chapter that uses them says so.
 """
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 
@@ -14,8 +15,8 @@ import numpy as np
 from scipy import signal
 
 from . import estimator, hdd, lti, paper
-from ._checks import (below_nyquist, count, filter_pair, finite_array, in_range, instance,
-                      positive)
+from ._checks import (below_nyquist, count, filter_pair, finite, finite_array, in_range,
+                      instance, positive)
 from .correction import corrected_from_pes
 
 PES_COUNTS_PER_UNIT = 2.0**15
@@ -70,8 +71,13 @@ def _scenario(scenario, amplitude=1.0):
 
 
 def printed_bpf(spec):
-    """(b, a) of a band-pass filter exactly as printed, (64) or (67)."""
-    return spec["K"] * np.array(spec["b"]), np.array(spec["a"])
+    """(b, a) of a band-pass filter exactly as printed, (64) or (67): ``spec`` is a
+    mapping with the gain "K" and the coefficient lists "b" and "a"."""
+    if not isinstance(spec, Mapping) or not {"K", "b", "a"} <= set(spec):
+        raise TypeError(f"spec must be a mapping with keys 'K', 'b' and 'a' (like "
+                        f"paper.BPF_MODE1), got {spec!r:.60}")
+    return (finite("spec['K']", spec["K"]) * finite_array("spec['b']", spec["b"], ndim=1),
+            finite_array("spec['a']", spec["a"], ndim=1))
 
 
 MODE1 = Scenario(paper.TONES_MODE1_HZ, printed_bpf(paper.BPF_MODE1))

@@ -15,8 +15,8 @@ import numpy as np
 import scipy.linalg
 
 from . import correction, hdd, notch, paper, population
-from ._checks import (complex_array, count, filter_pair, finite, finite_array, in_range, instance,
-                      positive)
+from ._checks import (complex_array, count, filter_pair, finite, finite_array, finite_vector,
+                      in_range, instance, notch_list, positive)
 from ._fleet_kernels import loop_rows
 from .lti import filter_response, response_hz
 
@@ -40,8 +40,8 @@ def _mode_arrays(f1_hz, f2_hz, xi1, xi2, Ts):
         if np.any(arr <= 0) or np.any(arr >= nyq):
             raise ValueError(f"{name} must lie in (0, {nyq:g}) Hz")
     for name, arr in (("xi1", xi1), ("xi2", xi2)):
-        if np.any(~np.isfinite(np.asarray(arr, float))) or np.any(np.asarray(arr, float) <= 0):
-            raise ValueError(f"{name} must be > 0 (mode damping)")
+        if np.any(finite_array(name, arr) <= 0):
+            raise ValueError(f"{name} must be > 0 (mode damping), got {arr!r:.60}")
     return f1, f2
 
 
@@ -129,7 +129,7 @@ def with_notches(controller, notches, n, Ts=None):
     if Ts is not None:
         population._check_controller(controller, positive("Ts", Ts))
     n = count("n", n, 1, 10**7)
-    for b, a in notches:
+    for b, a in notch_list("notches", notches, batched=True):
         controller = population.series_with_filters(controller, b, a, n)
     return controller
 
@@ -275,8 +275,8 @@ def draw(n, seed=0, spread=0.1, temp_range_c=(0.0, 60.0), temp_coeff=-0.001,
     """
     n = count("n", n, 1, 10**7)
     spread = in_range("spread", spread, 0.0, 0.5)
-    t_lo, t_hi = (finite(f"temp_range_c[{i}]", t) for i, t in enumerate(temp_range_c))
-    d_lo, d_hi = (finite(f"damping[{i}]", d) for i, d in enumerate(damping))
+    t_lo, t_hi = finite_vector("temp_range_c", temp_range_c, 2)
+    d_lo, d_hi = finite_vector("damping", damping, 2)
     if not t_lo <= t_hi:
         raise ValueError(f"temp_range_c must be (low, high) with low <= high, got {temp_range_c!r}")
     if not 0 < d_lo <= d_hi < 1:

@@ -17,7 +17,8 @@ import scipy.linalg
 from scipy.optimize import brentq
 
 from . import paper
-from ._checks import below_nyquist, count, finite, finite_array, in_range, positive, system
+from ._checks import (below_nyquist, count, finite, finite_array, finite_vector, in_range,
+                      notch_list, positive, system)
 from ._fast_response import margin_response
 from .lti import response_hz
 
@@ -202,12 +203,8 @@ def controller(estimator_gains=paper.ESTIMATOR_GAINS, feedback_gains=paper.FEEDB
     a triple ``(Phi, Gamma0, Gamma1)`` of shapes (3, 3), (3, 1), (3, 1) uses those
     (for example :func:`blended_eq2`).
     """
-    gains_l = np.array([finite(f"estimator_gains[{i}]", g)
-                        for i, g in enumerate(estimator_gains)], float)
-    if gains_l.shape != (3,):
-        raise ValueError(f"estimator_gains must hold 3 values (l1, l2, l3), "
-                         f"got {len(gains_l)}")
-    kx, kv = (finite(f"feedback_gains[{i}]", g) for i, g in enumerate(feedback_gains))
+    gains_l = finite_vector("estimator_gains", estimator_gains, 3)     # (l1, l2, l3)
+    kx, kv = finite_vector("feedback_gains", feedback_gains, 2)
     if isinstance(estimator_model, str) and estimator_model == "derived":
         Phi, Gamma0, Gamma1 = delay_matrices(rigid_body_with_bias(Ka), Ts, Td)
     elif isinstance(estimator_model, str) and estimator_model == "printed":
@@ -234,7 +231,7 @@ def controller(estimator_gains=paper.ESTIMATOR_GAINS, feedback_gains=paper.FEEDB
 
 def estimator_poles(estimator_gains=paper.ESTIMATOR_GAINS, Ka=paper.KA, Ts=paper.TS):
     """Eigenvalues of the current estimator's error dynamics, Phi - l H Phi (3)."""
-    Lg = _gain_vector("estimator_gains", estimator_gains, 3).reshape(3, 1)
+    Lg = finite_vector("estimator_gains", estimator_gains, 3).reshape(3, 1)
     Phi, _, _ = delay_matrices(rigid_body_with_bias(Ka), Ts, 0.0)
     H = np.array([[1.0, 0.0, 0.0]])
     return np.linalg.eigvals(Phi - Lg @ H @ Phi)
@@ -243,18 +240,11 @@ def estimator_poles(estimator_gains=paper.ESTIMATOR_GAINS, Ka=paper.KA, Ts=paper
 def regulator_poles(feedback_gains=paper.FEEDBACK_GAINS, Ka=paper.KA, Ts=paper.TS,
                     Td=paper.TD):
     """Eigenvalues of the delayed rigid body (x, v, u_{k-1}) under u = -Kx x - Kv v."""
-    kx, kv = _gain_vector("feedback_gains", feedback_gains, 2)
+    kx, kv = finite_vector("feedback_gains", feedback_gains, 2)
     Phi, Gamma0, Gamma1 = delay_matrices(actuator((), Ka), Ts, Td)
     K = np.array([[kx, kv]])
     A = np.block([[Phi - Gamma0 @ K, Gamma1], [-K, np.zeros((1, 1))]])
     return np.linalg.eigvals(A)
-
-
-def _gain_vector(name, gains, size):
-    g = finite_array(name, gains, ndim=1)
-    if g.shape != (size,):
-        raise ValueError(f"{name} must hold {size} values, got shape {g.shape}")
-    return g
 
 
 # --- loops --------------------------------------------------------------------------
@@ -292,7 +282,7 @@ def open_loop(modes=DEFAULT_MODES, notches=(), *, Ka=paper.KA, Ts=paper.TS, Td=p
     P = plant(modes, Ka, Ts, Td)
     C = controller(estimator_gains, feedback_gains, Ka, Ts, Td)
     loop = C
-    for b, a in notches:
+    for b, a in notch_list("notches", notches):
         loop = control.series(loop, _notch_system(b, a, Ts))
     return control.series(loop, P)
 
@@ -310,7 +300,7 @@ def perturbed_loop(gain=1.0, extra_delay=0.0, modes=DEFAULT_MODES, ctrl=None, no
     extra_delay = finite("extra_delay", extra_delay)
     Td = in_range("Td + extra_delay", paper.TD + extra_delay, 0.0, paper.TS, high_open=True)
     loop = controller() if ctrl is None else ctrl if system("ctrl", ctrl) else None
-    for b, a in notches:
+    for b, a in notch_list("notches", notches):
         loop = control.series(loop, _notch_system(b, a, paper.TS))
     return control.series(loop, plant(modes, paper.KA * gain, paper.TS, Td))
 
@@ -364,7 +354,7 @@ def excitation_to_pes(modes=DEFAULT_MODES, notches=(), *, Ka=paper.KA, Ts=paper.
     """
     P = plant(modes, Ka, Ts, Td)
     CN = controller(estimator_gains, feedback_gains, Ka, Ts, Td)
-    for b, a in notches:
+    for b, a in notch_list("notches", notches):
         CN = control.series(CN, _notch_system(b, a, Ts))
     return -control.feedback(P, CN, sign=-1)
 

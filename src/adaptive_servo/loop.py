@@ -15,7 +15,7 @@ import control
 import numpy as np
 
 from . import hdd
-from ._checks import finite_array
+from ._checks import finite_array, notch_list
 from .lti import response_hz, sampling_period
 
 
@@ -30,18 +30,6 @@ def _siso_discrete(name, sys):
     except ValueError:
         raise ValueError(f"{name} must be discrete with a numeric dt, got dt={sys.dt!r}") from None
     return control.ss(sys)
-
-
-def _filter(i, notch):
-    try:
-        b, a = notch
-    except (TypeError, ValueError):
-        raise ValueError(f"notches[{i}] must be a (b, a) pair, got {notch!r}") from None
-    b = finite_array(f"notches[{i}] b", b, ndim=1)
-    a = finite_array(f"notches[{i}] a", a, ndim=1)
-    if a.size == 0 or a[0] == 0:
-        raise ValueError(f"notches[{i}] a[0] must be nonzero (powers of z^-1), got {a!r}")
-    return b, a
 
 
 @dataclass(frozen=True)
@@ -67,7 +55,7 @@ class Loop:
         if not np.isclose(float(self.plant.dt), float(self.controller.dt), rtol=1e-12, atol=0):
             raise ValueError(f"plant and controller must share one dt, got {self.plant.dt!r} "
                              f"and {self.controller.dt!r}")
-        self.notches = tuple(_filter(i, n) for i, n in enumerate(notches))
+        self.notches = notch_list("notches", notches)
 
     @property
     def Ts(self):

@@ -88,6 +88,7 @@ def xi_from_coefficients(lam, beta2):
 
 def phase_loss_deg(b, a, f_hz, Ts):
     """Phase lag the filter adds at f_hz [deg, positive for a lag]."""
+    f_hz = finite("f_hz", f_hz)                  # one frequency: the result is a float
     return float(-np.degrees(np.angle(filter_response(b, a, f_hz, Ts))))
 
 

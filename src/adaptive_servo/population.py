@@ -226,6 +226,9 @@ def _check_controller(controller, Ts):
         dt = system("controller", controller)
         if not np.isclose(dt, Ts, rtol=1e-9, atol=0.0):
             raise ValueError(f"controller.dt must equal the plants' Ts = {Ts!r}, got {dt!r}")
+    elif not (isinstance(controller, tuple) and len(controller) == 4):
+        raise TypeError("controller must be a discrete SISO control system or batched "
+                        f"(A, B, C, D) arrays, got {type(controller).__name__}")
 
 
 def _controller_arrays(controller, n):
@@ -287,6 +290,9 @@ def closed_loop(plant_arrays, controller):
     plant's followed by the controller's.  Only the matrices are used: nothing here knows
     how either state vector is laid out.
     """
+    if isinstance(plant_arrays, (str, bytes)) or not hasattr(plant_arrays, "__len__") \
+            or len(plant_arrays) != 3:
+        raise TypeError(f"plant_arrays must be (A, B, C) arrays, got {plant_arrays!r:.60}")
     Ap, Bp, Cp = (np.asarray(x) for x in plant_arrays)
     if Ap.ndim != 3 or Ap.shape[1] != Ap.shape[2] or Bp.shape != Ap.shape[:2] \
             or Cp.shape != Ap.shape[:2]:
