@@ -43,9 +43,11 @@ def pytest_configure(config):
     if warm and not hasattr(config, "workerinput"):    # once, in the controller
         folder = tempfile.mkdtemp(prefix="adaptive-servo-kernels-")
         os.environ["ADAPTIVE_SERVO_KERNEL_SERVER"] = os.path.join(folder, "server.sock")
-        config._kernel_server = (folder, subprocess.Popen(
-            [sys.executable, str(WARM_KERNELS / "server.py"),
-             os.environ["ADAPTIVE_SERVO_KERNEL_SERVER"]]))
+        server = subprocess.Popen([sys.executable, str(WARM_KERNELS / "server.py"),
+                                   os.environ["ADAPTIVE_SERVO_KERNEL_SERVER"]])
+        # a launcher that finds this process gone starts a cold kernel instead
+        os.environ["ADAPTIVE_SERVO_KERNEL_SERVER_PID"] = str(server.pid)
+        config._kernel_server = (folder, server)
 
 
 def pytest_unconfigure(config):

@@ -36,10 +36,12 @@ def warm_server():
     server = subprocess.Popen([sys.executable, str(ROOT / "tests/warm_kernels/server.py"),
                                path])
     os.environ["ADAPTIVE_SERVO_KERNEL_SERVER"] = path
+    os.environ["ADAPTIVE_SERVO_KERNEL_SERVER_PID"] = str(server.pid)
     try:
         yield
     finally:
         del os.environ["ADAPTIVE_SERVO_KERNEL_SERVER"]
+        del os.environ["ADAPTIVE_SERVO_KERNEL_SERVER_PID"]
         server.terminate()
         server.wait()
 
@@ -66,3 +68,11 @@ def test_a_warm_kernel_sees_what_a_cold_one_sees(warm_server):
 def test_a_failing_cell_fails_in_a_warm_kernel(warm_server):
     with pytest.raises(nbclient.exceptions.CellExecutionError, match="AssertionError"):
         run("adaptive-servo-warm", "x = 1", "assert x == 2")
+
+
+def test_without_its_server_the_warm_kernel_is_a_cold_one(monkeypatch, tmp_path):
+    # a server that died (e.g. the package failed to import) must not hang a chapter
+    monkeypatch.setenv("ADAPTIVE_SERVO_KERNEL_SERVER", str(tmp_path / "gone.sock"))
+    monkeypatch.setenv("ADAPTIVE_SERVO_KERNEL_SERVER_PID", "0")
+    got = probe("adaptive-servo-warm")
+    assert got["preloaded"] is False and got["cwd"] == str(BOOK)
