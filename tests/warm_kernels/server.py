@@ -2,8 +2,8 @@
 per chapter.
 
 Every chapter's first cell imports numpy, scipy, python-control, matplotlib, numba and
-adaptive_servo: about 1.5 s of CPU per kernel, paid 22 times by `make test`.  This server
-imports them once; each kernel is a fork of it, so a chapter's imports find their modules
+adaptive_servo, and its first calls load numba's cached kernels: about 1.5 s of CPU per
+kernel, paid 22 times by `make test`.  This server does both once; each kernel is a fork of it, so a chapter's imports find their modules
 already loaded.  Every cell still runs, in a new process with a fresh namespace, the
 launcher's environment and working directory, so no check is skipped; `make book` and the
 determinism test keep starting cold kernels.
@@ -40,6 +40,24 @@ def preload():
     import adaptive_servo
     for module in pkgutil.walk_packages(adaptive_servo.__path__, "adaptive_servo."):
         importlib.import_module(module.name)      # (scale imports dask only when asked)
+    load_compiled_kernels()
+
+
+def load_compiled_kernels():
+    """Load every overload numba has cached for the package's kernels (0.4 s in all), so
+    a chapter's first call of a kernel finds it loaded.  Uses numba's cache index, an
+    internal of numba 0.68: if that changes, chapters simply load their kernels as
+    before."""
+    from numba.core.registry import CPUDispatcher
+    kernels = {id(v): v for name, module in list(sys.modules.items())
+               if name.startswith("adaptive_servo") for v in vars(module).values()
+               if isinstance(v, CPUDispatcher)}
+    for kernel in kernels.values():
+        try:
+            for key in kernel._cache._cache_file._load_index():
+                kernel.compile(key[0])             # key: (signature, target, ...)
+        except Exception:                          # noqa: BLE001 - an optimisation only
+            continue
 
 
 def become_kernel(request, fds, inherited):
