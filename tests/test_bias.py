@@ -91,3 +91,21 @@ def test_mode_for_lambda_star_scan_finds_the_full_scans_answer(mode_index, dampi
 def test_bad_input(call, fragment):
     with pytest.raises(ValueError, match=fragment):
         call()
+
+
+def test_expected_autocorrelation_of_shared_parts_matches_a_fresh_evaluation():
+    # the mode-independent parts (controller, filter, noise spectrum) are computed once
+    # per tone set: after a scenario with other modes and noise, the expected R of the
+    # default scenario must still be the one built from freshly computed parts
+    other = R(experiment.MODE1, modes=((7100.0, 0.02), (9800.0, 0.05)),
+              noise=bias.scaled_noise(2.0))
+    bias.expected_autocorrelation(other, 2)
+    sc = experiment.MODE1
+    for noise in (True, False):
+        fresh = bias._compute_fixed_parts(np.asarray(sc.tones_hz, float), sc.bpf,
+                                          sc.noise, noise, 1 << 13, sc.Ts)
+        expected = bias._autocorrelation(sc, np.arange(3), 1.0, fresh)
+        got = bias.expected_autocorrelation(sc, 2, noise=noise)
+        assert np.array_equal(got, expected)
+        R_other = bias.expected_autocorrelation(other, 2, noise=noise)
+        assert not np.allclose(got, R_other, rtol=1e-3)

@@ -114,15 +114,31 @@ def _plant(modes, Ts):
 def _fixed_parts(scenario, noise, grid):
     """What :func:`expected_autocorrelation` needs that does not depend on the modes:
     the frequencies (tones, then the noise grid's midpoints), C and H_BPF there, and the
-    noise spectrum Phi (None without noise).  Computed once per inverse search."""
-    Ts = scenario.Ts
-    tones = np.asarray(scenario.tones_hz, float)
+    noise spectrum Phi (None without noise), as read-only arrays."""
     nz = scenario.noise
-    with_noise = noise and (nz.nrro_rms or nz.measurement_rms)
+    b, a = (tuple(np.asarray(c, float).tolist()) for c in scenario.bpf)
+    return _fixed_parts_of(tuple(np.asarray(scenario.tones_hz, float).tolist()), b, a,
+                           nz, bool(noise and (nz.nrro_rms or nz.measurement_rms)),
+                           int(grid), float(scenario.Ts))
+
+
+@functools.lru_cache(maxsize=16)
+def _fixed_parts_of(tones, b, a, nz, with_noise, grid, Ts):
+    # a chapter's scenarios differ in their modes and share the rest: the controller's
+    # response on the 8192-point noise grid was most of an expected_autocorrelation
+    parts = _compute_fixed_parts(np.array(tones), (np.array(b), np.array(a)), nz,
+                                 with_noise, grid, Ts)
+    for part in parts:
+        if part is not None:
+            part.flags.writeable = False
+    return parts
+
+
+def _compute_fixed_parts(tones, bpf, nz, with_noise, grid, Ts):
     w = (np.arange(grid) + 0.5) * np.pi / grid if with_noise else np.empty(0)  # midpoints of [0, pi]
     f = np.concatenate([tones, w / (2 * np.pi * Ts)])
     C = lti.response_hz(_controller(float(Ts)), f)
-    H = lti.filter_response(*scenario.bpf, f, Ts)
+    H = lti.filter_response(*bpf, f, Ts)
     phi = None
     if with_noise:
         b, a_lp = signal.butter(2, nz.nrro_corner_hz, fs=1.0 / Ts)
