@@ -278,3 +278,18 @@ def test_excitation_with_one_amplitude_per_tone():
     assert np.allclose(x, manual, rtol=0, atol=1e-12)
     with pytest.raises(ValueError, match="amplitude must be a scalar or have the shape"):
         est.excitation(tones, TS, 50, amplitude=[1.0, 2.0, 3.0])
+
+
+def test_excitation_is_a_fresh_array_each_call():
+    # one tone set's cosines are computed once; a caller that writes into its
+    # excitation must not change what the next caller gets
+    tones = np.array([7000.0, 7050.0])
+    first = est.excitation(tones, TS, 40, amplitude=[2.0, 0.5])
+    first[:] = 0.0
+    again = est.excitation(tones, TS, 40, amplitude=[2.0, 0.5])
+    k = np.arange(40)
+    manual = (2.0 * np.cos(2 * np.pi * 7000 * TS * k)
+              + 0.5 * np.cos(2 * np.pi * 7050 * TS * k))
+    assert np.allclose(again, manual, rtol=0, atol=1e-12)
+    assert np.allclose(est.excitation(tones, TS, 40), np.cos(2 * np.pi * 7000 * TS * k)
+                       + np.cos(2 * np.pi * 7050 * TS * k), rtol=0, atol=1e-12)

@@ -9,6 +9,7 @@ row-major batch, across the realisations for an interleaved (Fortran-ordered) on
 batch is axis 0 of the input.
 """
 
+import functools
 import warnings
 
 import numpy as np
@@ -57,8 +58,20 @@ def excitation(tones_hz, Ts, n, amplitude=1.0, phases=None):
     if amplitude.ndim == 1 and amplitude.shape != tones.shape:
         raise ValueError(f"amplitude must be a scalar or have the shape of tones_hz {tones.shape}, "
                          f"got {amplitude.shape}")
+    return _excitation_of(tuple(tones.tolist()), Ts, n, tuple(amplitude.ravel().tolist()),
+                          amplitude.ndim, tuple(phases.tolist())).copy()
+
+
+@functools.lru_cache(maxsize=8)
+def _excitation_of(tones, Ts, n, amplitude, amplitude_ndim, phases):
+    # a chapter excites many loops (seeds, modes, noise levels) with one tone set: the
+    # n x tones cosines were a third of a 20,000-sample experiment
+    tones, phases = np.array(tones), np.array(phases)
+    amplitude = np.array(amplitude).reshape((-1,) * amplitude_ndim)
     k = np.arange(n)
-    return (amplitude * np.cos(2 * np.pi * np.outer(k, tones) * Ts + phases)).sum(axis=1)
+    out = (amplitude * np.cos(2 * np.pi * np.outer(k, tones) * Ts + phases)).sum(axis=1)
+    out.flags.writeable = False
+    return out
 
 
 def bandpass_gain(fc_hz, r, Ts):
