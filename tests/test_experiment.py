@@ -121,3 +121,14 @@ def test_open_loop_simulation_matches_the_open_loop_tone_weighting():
         assert abs(np.mean(run.x)) < 1e-3 * np.std(run.x)
     run = bias.simulate_open_loop(experiment.MODE1, n=3000, settle=0)
     assert run.x.size == 3000 and run.settle == 0
+
+
+def test_tone_responses_fit_each_record_of_one_length_on_its_own():
+    # the design matrix of a tone set and record length is built once: two records
+    # of one length, then a shorter one, must each get their own coefficients
+    tones = np.array([7000.0, 7300.0, 7600.0])
+    for n, c in ((4000, [1.0 + 0.5j, -0.2j, 0.3]), (4000, [-0.7, 0.1 + 0.1j, 2j]),
+                 (3000, [0.4j, 1.0, -1.0 - 1.0j])):
+        k = np.arange(n)
+        sig = sum(np.real(ci * np.exp(2j * np.pi * f * TS * k)) for ci, f in zip(c, tones))
+        assert np.allclose(correction.tone_responses(sig, tones, TS), c, atol=1e-10)

@@ -7,6 +7,8 @@ the drive's own controller (:func:`open_loop_from_closed`) and its peak on the t
 is refined by a parabola (:func:`parabolic_peak`).
 """
 
+import functools
+
 import numpy as np
 
 from . import hdd
@@ -27,18 +29,29 @@ def tone_responses(record, tones_hz, Ts, amplitude=1.0):
         below_nyquist(f"tones_hz[{i}]", f, Ts)
     if record.size < 2 * tones.size:
         raise ValueError(f"record must hold at least 2 samples per tone ({2 * tones.size}), got {record.size}")
-    k = np.arange(len(record))
-    w = 2 * np.pi * tones * Ts
-    A = np.hstack([np.cos(np.outer(k, w)), -np.sin(np.outer(k, w))])
+    A, gram = _tone_basis(tuple(tones.tolist()), Ts, record.size)
     # normal equations: 2 x tones unknowns against a long record, well conditioned for
     # distinct tones, and 15x faster than lstsq's QR of the tall matrix
     try:
-        coef = np.linalg.solve(A.T @ A, A.T @ np.asarray(record, float))
+        coef = np.linalg.solve(gram, A.T @ np.asarray(record, float))
     except np.linalg.LinAlgError:
         raise ValueError(f"tones_hz must be distinct tones (got {tones_hz!r:.60}): the "
                          "least-squares fit is singular") from None
-    n = w.size
+    n = tones.size
     return (coef[:n] + 1j * coef[n:]) / positive("amplitude", amplitude)
+
+
+@functools.lru_cache(maxsize=4)
+def _tone_basis(tones, Ts, n):
+    """The fit's design matrix (cosines, then minus sines, per tone) for a record of n
+    samples and its Gram matrix A^T A, read-only: a chapter fits many records of one
+    length against one tone set, and building A was most of each fit."""
+    k = np.arange(n)
+    w = 2 * np.pi * np.array(tones) * Ts
+    A = np.hstack([np.cos(np.outer(k, w)), -np.sin(np.outer(k, w))])
+    gram = A.T @ A
+    A.flags.writeable = gram.flags.writeable = False
+    return A, gram
 
 
 def open_loop_from_closed(T_tones, C_tones):
