@@ -132,3 +132,16 @@ def test_tone_responses_fit_each_record_of_one_length_on_its_own():
         k = np.arange(n)
         sig = sum(np.real(ci * np.exp(2j * np.pi * f * TS * k)) for ci, f in zip(c, tones))
         assert np.allclose(correction.tone_responses(sig, tones, TS), c, atol=1e-10)
+
+
+def test_tone_amplitudes_are_those_of_hdd_excitation_to_pes():
+    # tone_amplitudes builds the closed loop itself (its controller once per Ts, its
+    # gains kept per modes): it must stay hdd.excitation_to_pes's loop to the last bit
+    for sc in (experiment.MODE2, dataclasses.replace(
+            experiment.MODE1, modes=((7123.0, 0.011), (9900.0, 0.07)))):
+        to_pes = hdd.excitation_to_pes(sc.modes, Ts=sc.Ts)
+        expected = (2.5 * experiment.PES_COUNTS_PER_UNIT
+                    * np.abs(lti.response_hz(to_pes, sc.tones_hz))
+                    * np.abs(lti.filter_response(*sc.bpf, sc.tones_hz, sc.Ts)))
+        for _ in range(2):
+            assert np.array_equal(experiment.tone_amplitudes(sc, 2.5), expected)

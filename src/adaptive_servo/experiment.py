@@ -7,10 +7,12 @@ result.  The paper gives neither its DSP units nor its noise, so this module sta
 them (:data:`PES_COUNTS_PER_UNIT`, :class:`Noise`) and every chapter that uses them says so.
 """
 
+import functools
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 
+import control
 import numpy as np
 from scipy import signal
 
@@ -157,10 +159,27 @@ def tone_amplitudes(scenario, amplitude=1.0):
     """Steady-state amplitude of each tone in the band-passed PES [counts], from the
     frequency responses (no simulation): abs(P S) abs(H_BPF) per tone."""
     scenario, amplitude = _scenario(scenario, amplitude)
-    to_pes = hdd.excitation_to_pes(scenario.modes, Ts=scenario.Ts)
     h_bpf = lti.filter_response(*scenario.bpf, scenario.tones_hz, scenario.Ts)
-    return (amplitude * PES_COUNTS_PER_UNIT
-            * np.abs(lti.response_hz(to_pes, scenario.tones_hz)) * np.abs(h_bpf))
+    gain = _excitation_to_pes_gain(hdd._check_modes(scenario.modes), float(scenario.Ts),
+                                   tuple(np.asarray(scenario.tones_hz, float).tolist()))
+    return amplitude * PES_COUNTS_PER_UNIT * gain * np.abs(h_bpf)
+
+
+@functools.lru_cache(maxsize=4)
+def _controller(Ts):
+    return hdd.controller(Ts=Ts)
+
+
+@functools.lru_cache(maxsize=64)
+def _excitation_to_pes_gain(modes, Ts, tones_hz):
+    """abs(P S) at the tones, read-only: :func:`hdd.excitation_to_pes` without notches
+    (the same plant, controller and feedback), its controller built once per Ts.  A
+    chapter asks for one scenario's tone amplitudes several times (lambda* (21) and
+    the strongest tone) and for hundreds of scenarios with one controller."""
+    to_pes = -control.feedback(hdd.plant(modes, Ts=Ts), _controller(Ts), sign=-1)
+    gain = np.abs(lti.response_hz(to_pes, np.array(tones_hz)))
+    gain.flags.writeable = False
+    return gain
 
 
 def predicted_lambda_star(scenario):
