@@ -145,3 +145,21 @@ def test_tone_amplitudes_are_those_of_hdd_excitation_to_pes():
                     * np.abs(lti.filter_response(*sc.bpf, sc.tones_hz, sc.Ts)))
         for _ in range(2):
             assert np.array_equal(experiment.tone_amplitudes(sc, 2.5), expected)
+
+
+def test_simulate_is_closed_loop_pes_of_the_paper_loop():
+    # simulate keeps each loop's systems: its PES must stay closed_loop_pes of a freshly
+    # built hdd.paper_loop, with and without noise, on a repeated call as on the first
+    noisy = dataclasses.replace(experiment.MODE1, modes=((7321.0, 0.02), (10050.0, 0.03)))
+    for sc in (noisy, dataclasses.replace(noisy, noise=experiment.NO_NOISE), noisy):
+        run = experiment.simulate(sc, n=3000, seed=4)
+        rng = np.random.default_rng(4)
+        d = None
+        if sc.noise.nrro_rms:
+            d = experiment.noise_to_pes(sc.noise, 3000, TS, rng) / experiment.PES_COUNTS_PER_UNIT
+        ext = est.excitation(sc.tones_hz, TS, 3000)
+        pes = experiment.closed_loop_pes(hdd.paper_loop(sc.modes), ext, d)
+        assert np.array_equal(run.pes, pes * experiment.PES_COUNTS_PER_UNIT)
+    clean = experiment.simulate(dataclasses.replace(noisy, noise=experiment.NO_NOISE),
+                                n=3000, seed=4)
+    assert np.max(np.abs(run.pes - clean.pes)) > 1.0     # the noise reached the PES

@@ -107,7 +107,7 @@ def corrected_estimate_hz(run, scenario, amplitude=1.0):
     instance("run", run, experiment.Run)
     instance("scenario", scenario, experiment.Scenario)
     pes = run.pes[run.settle:] / experiment.PES_COUNTS_PER_UNIT
-    loop = hdd.paper_loop(scenario.modes, Ts=scenario.Ts)
+    loop = experiment._paper_loop(hdd._check_modes(scenario.modes), float(scenario.Ts))
     return corrected_from_pes(loop, pes, scenario.tones_hz, amplitude, start=run.settle)
 
 

@@ -131,9 +131,33 @@ def simulate(scenario, n=20000, seed=0, settle=2000, amplitude=1.0):
     d = None
     if scenario.noise.nrro_rms or scenario.noise.measurement_rms:
         d = noise_to_pes(scenario.noise, n, Ts, rng) / PES_COUNTS_PER_UNIT
-    pes = closed_loop_pes(hdd.paper_loop(scenario.modes, Ts=Ts), ext, d) * PES_COUNTS_PER_UNIT
+    to_pes, sensitivity = _paper_loop_systems(hdd._check_modes(scenario.modes), float(Ts))
+    pes = _pes(to_pes, sensitivity, ext, d) * PES_COUNTS_PER_UNIT
     b, a = scenario.bpf
     return Run(ext, pes, signal.lfilter(b, a, pes), settle)
+
+
+@functools.lru_cache(maxsize=32)
+def _paper_loop(modes, Ts):
+    """hdd.paper_loop(modes) (checked modes, Ts a float), kept: a chapter simulates and
+    corrects one loop with many seeds and noise levels.  Not to be modified."""
+    return hdd.paper_loop(modes, Ts=Ts)
+
+
+@functools.lru_cache(maxsize=32)
+def _paper_loop_systems(modes, Ts):
+    """(excitation to PES, sensitivity) of :func:`_paper_loop`: building them cost a
+    third of a 20,000-sample run."""
+    loop = _paper_loop(modes, Ts)
+    return loop.excitation_to_pes(), loop.sensitivity()
+
+
+def _pes(to_pes, sensitivity, excitation, output_noise):
+    """-P S excitation - S d from rest, d = ``output_noise`` (or None)."""
+    pes = lti.simulate(to_pes, excitation)
+    if output_noise is not None:
+        pes = pes - lti.simulate(sensitivity, output_noise)
+    return pes
 
 
 def closed_loop_pes(loop, excitation, output_noise=None):
@@ -146,13 +170,13 @@ def closed_loop_pes(loop, excitation, output_noise=None):
     excitation = finite_array("excitation", excitation, ndim=1)
     if output_noise is not None:
         output_noise = finite_array("output_noise", output_noise, ndim=1)
-    pes = lti.simulate(_loop(loop).excitation_to_pes(), excitation)
-    if output_noise is not None:
-        if np.shape(output_noise) != np.shape(excitation):
-            raise ValueError(f"output_noise must have the shape of excitation "
-                             f"{np.shape(excitation)}, got {np.shape(output_noise)}")
-        pes = pes - lti.simulate(loop.sensitivity(), output_noise)
-    return pes
+    _loop(loop)
+    if output_noise is not None and np.shape(output_noise) != np.shape(excitation):
+        raise ValueError(f"output_noise must have the shape of excitation "
+                         f"{np.shape(excitation)}, got {np.shape(output_noise)}")
+    return _pes(loop.excitation_to_pes(),
+                None if output_noise is None else loop.sensitivity(), excitation,
+                output_noise)
 
 
 def tone_amplitudes(scenario, amplitude=1.0):
