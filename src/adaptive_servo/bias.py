@@ -216,7 +216,7 @@ def lambda_star_parts(scenario, mode_index):
     Ts = scenario.Ts
     tones = np.asarray(scenario.tones_hz, float)
     h_bpf = np.abs(lti.filter_response(*scenario.bpf, tones, Ts))
-    P = np.abs(lti.response_hz(hdd.plant(modes, Ts=Ts), tones))
+    P = np.abs(lti.response_hz(_plant(hdd._check_modes(modes), float(Ts)), tones))
     to_hz = lambda lam: float(estimator.frequency_hz(lam, Ts))
     R = expected_autocorrelation(scenario, 1)
     return LambdaStarParts(
