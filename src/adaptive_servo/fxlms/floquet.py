@@ -7,9 +7,15 @@ import numpy as np
 from numba import njit
 
 from .._checks import count, finite, finite_array, finite_complex, positive, positive_array, system
+from .._fleet_kernels import qr_radius
 from ..lti import response_hz, shared_dt, ss_arrays
 from .models import _omega_T, two_tap
 from .simulation import _check_timing
+
+try:                      # numpy.linalg.eigvals's gufunc, called without its wrapper
+    from numpy.linalg._umath_linalg import eigvals as _EIGVALS
+except ImportError:       # a numpy without it: numpy.linalg.eigvals throughout
+    _EIGVALS = None
 
 
 @njit(cache=True)
@@ -108,7 +114,25 @@ def _floquet_rho(tone_setup, mu, normalised, update_sign, update_first=False):
     (Au, Bu, Cu, Du), d, v, period = tone_setup
     Phi = _transition_kernel(Au, Bu, Cu, Du, d, v, mu, bool(normalised), float(update_sign),
                              bool(update_first))
-    return float(np.max(np.abs(np.linalg.eigvals(Phi))) ** (1.0 / period))
+    return _per_sample(Phi, period)
+
+
+def _per_sample(Phi, period):
+    """Per-sample radius of a one-period transition Phi (LAPACK's eigenvalues)."""
+    return float(np.max(np.abs(_eigvals(Phi))) ** (1.0 / period))
+
+
+def _eigvals(Phi):
+    """numpy.linalg.eigvals(Phi) of a real matrix, less its Python checks (most of its
+    cost for 4 x 4): the same gufunc, so the same LAPACK call and values, up to the
+    type (complex even when every eigenvalue is real; the moduli are the same).
+    Non-finite input and a failed LAPACK call go to numpy.linalg.eigvals, which raises."""
+    if _EIGVALS is not None and Phi.dtype == np.float64 and np.isfinite(Phi).all():
+        with np.errstate(all="ignore"):
+            w = _EIGVALS(Phi, signature="d->D")
+        if not np.isnan(w).any():
+            return w
+    return np.linalg.eigvals(Phi)
 
 
 def _floquet_rhos(tone_setup, mus, normalised, update_sign, update_first=False):
@@ -167,20 +191,8 @@ def _check_sign(update_sign):
         raise ValueError(f"update_sign must be -1 or +1, got {update_sign!r}")
 
 
-_SCAN_CHUNK = 16
-"""Step sizes of the log scan evaluated per call of ``unstable_many``."""
-
-
-def _first_unstable(unstable, lo, hi, points_per_decade, iterations, unstable_many=None):
-    """First step size in [lo, hi] where ``unstable`` holds: a log scan, then bisection
-    against the stable neighbour.  Returns 0.0 if lo is unstable, hi if no point is.
-
-    The stable set in mu need not be an interval (a stable window above the first
-    crossing, 're-entry', occurs for the normalised algorithm near 45 deg), so plain
-    bisection between lo and hi can return a later crossing; an unstable window
-    narrower than the scan's spacing can still be missed.  ``unstable_many`` (optional)
-    is ``unstable`` for an array of step sizes (a list of booleans), for a cheaper scan.
-    """
+def _scan_grid(lo, hi, points_per_decade, iterations):
+    """The log grid of the scan of :func:`_first_unstable` and the checked iterations."""
     lo, hi = positive("lo", lo), positive("hi", hi)
     if hi <= lo:
         raise ValueError(f"hi must exceed lo, got lo={lo:g}, hi={hi:g}")
@@ -189,13 +201,20 @@ def _first_unstable(unstable, lo, hi, points_per_decade, iterations, unstable_ma
     except (TypeError, ValueError):
         raise ValueError(f"points_per_decade must be an integer >= 1, got {points_per_decade!r}") from None
     grid = np.geomspace(lo, hi, max(2, int(np.ceil(np.log10(hi / lo) * points_per_decade)) + 1))
-    iterations = count("iterations", iterations, 1)
-    if unstable_many is None:
-        bad = next((i for i, mu in enumerate(grid) if unstable(mu)), None)
-    else:                        # the same first index, _SCAN_CHUNK points per call
-        bad = next((i + int(np.argmax(hit)) for i in range(0, grid.size, _SCAN_CHUNK)
-                    for hit in [unstable_many(grid[i:i + _SCAN_CHUNK])] if any(hit)),
-                   None)
+    return grid, count("iterations", iterations, 1)
+
+
+def _first_unstable(unstable, lo, hi, points_per_decade, iterations):
+    """First step size in [lo, hi] where ``unstable`` holds: a log scan, then bisection
+    against the stable neighbour.  Returns 0.0 if lo is unstable, hi if no point is.
+
+    The stable set in mu need not be an interval (a stable window above the first
+    crossing, 're-entry', occurs for the normalised algorithm near 45 deg), so plain
+    bisection between lo and hi can return a later crossing; an unstable window
+    narrower than the scan's spacing can still be missed.
+    """
+    grid, iterations = _scan_grid(lo, hi, points_per_decade, iterations)
+    bad = next((i for i, mu in enumerate(grid) if unstable(mu)), None)
     if bad is None:
         return float(hi)
     if bad == 0:
@@ -209,6 +228,89 @@ def _first_unstable(unstable, lo, hi, points_per_decade, iterations, unstable_ma
     return float(a)
 
 
+_LAPACK_BAND = 1e-8
+"""Half-width of the band around 1 in which LAPACK's radius of a one-period transition
+decides a verdict of :func:`exact_mu_limit`; outside it a compiled QR's radius does."""
+
+
+@njit(cache=True)
+def _qr_verdict(Au, Bu, Cu, Du, d, v, mu, normalised, sign, update_first, band):
+    """The transition of :func:`_transition_kernel` at mu and its verdict from a
+    compiled QR radius q: 1 unstable (q > 1 + band), 0 stable (q < 1 - band), -1 for
+    LAPACK to decide (nearer, QR failed, or Phi not finite: QR would not end there)."""
+    Phi = _transition_kernel(Au, Bu, Cu, Du, d, v, mu, normalised, sign, update_first)
+    if not np.isfinite(Phi).all():
+        return Phi, -1
+    q = np.empty(1)
+    qr_radius(Phi.reshape(1, Phi.shape[0], Phi.shape[1]), q)
+    if q[0] > 1.0 + band:
+        return Phi, 1
+    if 0.0 <= q[0] < 1.0 - band:
+        return Phi, 0
+    return Phi, -1
+
+
+@njit(cache=True)
+def _scan_qr(Au, Bu, Cu, Du, d, v, normalised, sign, update_first, grid, i, band):
+    """First index j >= i of ``grid`` not decided stable by :func:`_qr_verdict`, with
+    its transition and verdict (j = grid.size, verdict 0 if there is none)."""
+    for j in range(i, grid.size):
+        Phi, verdict = _qr_verdict(Au, Bu, Cu, Du, d, v, grid[j], normalised, sign,
+                                   update_first, band)
+        if verdict != 0:
+            return j, verdict, Phi
+    return grid.size, 0, np.empty((0, 0))
+
+
+@njit(cache=True)
+def _bisect_qr(Au, Bu, Cu, Du, d, v, normalised, sign, update_first, a, b, left, band):
+    """The bisection of :func:`_first_unstable` from (a, b) with ``left`` steps, while
+    :func:`_qr_verdict` decides: (a, b, steps left, transition at the undecided
+    midpoint or an empty one when done)."""
+    while left > 0:
+        mid = np.sqrt(a * b)
+        if mid == a or mid == b:
+            break
+        Phi, verdict = _qr_verdict(Au, Bu, Cu, Du, d, v, mid, normalised, sign,
+                                   update_first, band)
+        if verdict < 0:
+            return a, b, left, Phi
+        a, b, left = (a, mid, left - 1) if verdict else (mid, b, left - 1)
+    return a, b, 0, np.empty((0, 0))
+
+
+def _floquet_first_unstable(setup, normalised, update_first, lo, hi, points_per_decade,
+                            iterations):
+    """:func:`_first_unstable` with ``_floquet_rho(...) >= 1`` as the test: the same
+    verdicts, with LAPACK called only near the crossing instead of at every point of
+    the scan and bisection.  QR and LAPACK are both backward stable: on 108,000 of
+    these transitions (P around the circle, both algorithms and timings, mu from 1e-5
+    to 30) their radii agreed to 1.1e-14 within 0.1 of 1, so a QR radius outside
+    ``_LAPACK_BAND`` lies on LAPACK's side of 1; and m ** (1 / period) rounds to 1.0
+    only for m within 1e-13 of 1, inside the band."""
+    (Au, Bu, Cu, Du), d, v, period = setup
+    args = (Au, Bu, Cu, Du, d, v, bool(normalised), -1.0, bool(update_first))
+    grid, iterations = _scan_grid(lo, hi, points_per_decade, iterations)
+    i = 0
+    while True:
+        i, verdict, Phi = _scan_qr(*args, grid, i, _LAPACK_BAND)
+        if verdict >= 0 or _per_sample(Phi, period) >= 1.0:
+            break
+        i += 1
+    if i == grid.size:
+        return float(hi)
+    if i == 0:
+        return 0.0
+    a, b, left = grid[i - 1], grid[i], iterations
+    while True:
+        a, b, left, Phi = _bisect_qr(*args, a, b, left, _LAPACK_BAND)
+        if not Phi.size:
+            return float(a)
+        mid = np.sqrt(a * b)
+        a, b, left = (a, mid, left - 1) if _per_sample(Phi, period) >= 1.0 else (
+            mid, b, left - 1)
+
+
 def exact_mu_limit(Gu, Gu_hat, f_hz, *, normalised=False, update_first=False, lo=1e-5,
                    hi=1e3, points_per_decade=50, iterations=50):
     """The first step size at which the exact (Floquet) radius at f_hz reaches 1.
@@ -220,11 +322,8 @@ def exact_mu_limit(Gu, Gu_hat, f_hz, *, normalised=False, update_first=False, lo
     """
     _check_timing(Gu, update_first)
     setup = _floquet_tone(Gu, Gu_hat, f_hz)
-    return _first_unstable(
-        lambda mu: _floquet_rho(setup, mu, normalised, -1, update_first) >= 1.0,
-        lo, hi, points_per_decade, iterations,
-        lambda mus: [r >= 1.0 for r in _floquet_rhos(setup, mus, normalised, -1,
-                                                     update_first)])
+    return _floquet_first_unstable(setup, normalised, update_first, lo, hi,
+                                   points_per_decade, iterations)
 
 
 def _model13_radius(P, f_hz, Ts, mu, V, normalised, phase):
