@@ -54,23 +54,15 @@ def _check_timing(Gu, update_first):
 
 
 @njit(cache=True)
-def _fxlms_kernel(Au, Bu, Cu, Du, d, v, yd, sig, ysig, mu, w_init, w_true, start, sign,
-                  normalised, update_first, every, out_w, out_y, stats):
-    """One pass per run b: u = W^T [d_k, d_{k-1}], y = Gu u + yd, W += sign g x y, with
-    d and v from row sig[b] and yd from row ysig[b] (runs may share their signals).
-    With ``update_first`` (only for Du = 0) y(k) is read first, W updated, and then
-    u(k) = W(k+1)^T xi(k) applied.
-
-    stats[b] = (final abs(eps), max abs(eps), largest one-step relative growth of abs(eps) after
-    start while abs(eps) > 1e-9 abs(eps_0), sum y^2 after start).
-    """
-    batch = sig.size
+def _fxlms_runs(Au, Bu, Cu, Du, d, v, yd, sig, ysig, mu, w_init, w_true, start, sign,
+                normalised, update_first, every, out_w, out_y, stats, b0, b1):
+    """Runs b0 <= b < b1 of :func:`_fxlms_kernel`, one at a time."""
     n = d.shape[1]
     nu = Au.shape[0]
     n_out = out_w.shape[1]
     xu = np.empty(nu)
     xn = np.empty(nu)
-    for b in range(batch):
+    for b in range(b0, b1):
         for i in range(nu):
             xu[i] = 0.0
         w0 = w_init[b, 0]
@@ -131,6 +123,127 @@ def _fxlms_kernel(Au, Bu, Cu, Du, d, v, yd, sig, ysig, mu, w_init, w_true, start
         stats[b, 1] = max_norm
         stats[b, 2] = growth
         stats[b, 3] = energy
+
+
+_LANES_MIN = 4
+"""Runs sharing their signals from which :func:`_fxlms_kernel` runs them side by side."""
+
+
+@njit(cache=True, error_model="numpy")
+def _fxlms_lanes(Au, Bu, Cu, Du, d, v, yd, s, sy, mu, w_init, w_true, start, sign,
+                 normalised, update_first, every, out_w, out_y, stats, b0, b1):
+    """Runs b0 <= b < b1 of :func:`_fxlms_kernel`, all with d and v from row s and yd
+    from row sy, advanced together one sample at a time.  Each operation is a loop
+    over the runs, which the compiler turns into vector instructions (one run at a
+    time is a chain of dependent operations, idle most of the time); every run sees
+    the same operations in the same order as in :func:`_fxlms_runs`, so the same
+    numbers.  The growth r is formed for every run (error_model="numpy": 0/0 is
+    nan, not an exception) and kept only where the scalar loop would form it."""
+    L = b1 - b0
+    n = d.shape[1]
+    nu = Au.shape[0]
+    n_out = out_w.shape[1]
+    S = np.empty((12, L))     # one array: fewer overlap checks before vector code
+    w0, w1, wt0, wt1, g, norm = S[0], S[1], S[2], S[3], S[4], S[5]
+    floor, top, growth, energy, u, y = S[6], S[7], S[8], S[9], S[10], S[11]
+    xu = np.zeros((nu, L))
+    xn = np.empty((nu, L))
+    for l in range(L):
+        w0[l], w1[l] = w_init[b0 + l, 0], w_init[b0 + l, 1]
+        wt0[l], wt1[l] = w_true[b0 + l, 0], w_true[b0 + l, 1]
+        g[l] = mu[b0 + l]
+        e0 = wt0[l] - w0[l]
+        e1 = wt1[l] - w1[l]
+        norm[l] = np.sqrt(e0 * e0 + e1 * e1)
+        floor[l] = 1e-9 * norm[l]
+        top[l] = norm[l]
+        growth[l] = -np.inf
+        energy[l] = 0.0
+    d_prev = 0.0
+    v_prev = 0.0
+    j = 0
+    for k in range(n):
+        dk, vk, ydk = d[s, k], v[s, k], yd[sy, k]
+        if update_first:
+            for l in range(L):
+                y[l] = ydk
+        else:
+            for l in range(L):
+                u[l] = w0[l] * dk + w1[l] * d_prev
+                y[l] = Du * u[l] + ydk
+        for i in range(nu):
+            c, xi = Cu[i], xu[i]
+            for l in range(L):
+                y[l] += c * xi[l]
+        if k >= start:
+            den = vk * vk + v_prev * v_prev + 1e-300
+            for l in range(L):
+                gk = g[l] / den if normalised else g[l]
+                w0[l] += sign * gk * vk * y[l]
+                w1[l] += sign * gk * v_prev * y[l]
+                e0 = wt0[l] - w0[l]
+                e1 = wt1[l] - w1[l]
+                new_norm = np.sqrt(e0 * e0 + e1 * e1)
+                r = new_norm / norm[l] - 1.0
+                if norm[l] > floor[l] and r > growth[l]:
+                    growth[l] = r
+                norm[l] = new_norm
+                if new_norm > top[l]:
+                    top[l] = new_norm
+                energy[l] += y[l] * y[l]
+        if update_first:
+            for l in range(L):
+                u[l] = w0[l] * dk + w1[l] * d_prev
+        for i in range(nu):
+            c, xni = Bu[i], xn[i]
+            for l in range(L):
+                xni[l] = c * u[l]
+            for m in range(nu):
+                c, xm = Au[i, m], xu[m]
+                for l in range(L):
+                    xni[l] += c * xm[l]
+        xu, xn = xn, xu
+        d_prev = dk
+        v_prev = vk
+        if (k + 1) % every == 0 and j < n_out:
+            for l in range(L):
+                out_w[b0 + l, j, 0] = w0[l]
+                out_w[b0 + l, j, 1] = w1[l]
+                out_y[b0 + l, j] = y[l]
+            j += 1
+    for l in range(L):
+        stats[b0 + l, 0] = norm[l]
+        stats[b0 + l, 1] = top[l]
+        stats[b0 + l, 2] = growth[l]
+        stats[b0 + l, 3] = energy[l]
+
+
+@njit(cache=True)
+def _fxlms_kernel(Au, Bu, Cu, Du, d, v, yd, sig, ysig, mu, w_init, w_true, start, sign,
+                  normalised, update_first, every, out_w, out_y, stats):
+    """One pass per run b: u = W^T [d_k, d_{k-1}], y = Gu u + yd, W += sign g x y, with
+    d and v from row sig[b] and yd from row ysig[b] (runs may share their signals).
+    With ``update_first`` (only for Du = 0) y(k) is read first, W updated, and then
+    u(k) = W(k+1)^T xi(k) applied.
+
+    stats[b] = (final abs(eps), max abs(eps), largest one-step relative growth of abs(eps) after
+    start while abs(eps) > 1e-9 abs(eps_0), sum y^2 after start).
+    Consecutive runs with the same rows (a map's step sizes on one signal) go
+    through :func:`_fxlms_lanes` side by side, others one by one.
+    """
+    b0 = 0
+    while b0 < sig.size:
+        b1 = b0 + 1
+        while b1 < sig.size and sig[b1] == sig[b0] and ysig[b1] == ysig[b0]:
+            b1 += 1
+        if b1 - b0 >= _LANES_MIN:
+            _fxlms_lanes(Au, Bu, Cu, Du, d, v, yd, sig[b0], ysig[b0], mu, w_init, w_true,
+                         start, sign, normalised, update_first, every, out_w, out_y, stats,
+                         b0, b1)
+        else:
+            _fxlms_runs(Au, Bu, Cu, Du, d, v, yd, sig, ysig, mu, w_init, w_true, start,
+                        sign, normalised, update_first, every, out_w, out_y, stats, b0, b1)
+        b0 = b1
 
 
 def simulate(Gu, Gd, d, v, mu, *, w_init=(0.0, 0.0), w_true=(0.0, 0.0), start=0,

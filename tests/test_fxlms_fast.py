@@ -1,0 +1,141 @@
+"""The fast paths of the FXLMS package against the plain ones they replace: runs
+sharing a signal advanced side by side, and Floquet verdicts from a compiled QR."""
+
+import warnings
+
+import numpy as np
+import pytest
+from scipy import signal
+
+from adaptive_servo import fxlms, paper
+from adaptive_servo.fxlms import floquet, simulation
+from adaptive_servo.lti import ss_arrays
+
+T = 1.0 / paper.FX_SAMPLING_HZ
+F = paper.FX_DISTURBANCE_HZ
+FIELDS = ("final_error", "max_error", "max_growth", "energy")
+
+
+@pytest.fixture(scope="module")
+def plant():
+    return fxlms.plant()
+
+
+def _kernel_inputs(plant, index, noisy, rng, n=400):
+    """Arguments of simulation._fxlms_kernel for runs on shared rows: step sizes from
+    converging to diverging (inf and nan), random initial taps, 3 signals."""
+    Gu, Gd = plant
+    d = np.vstack([fxlms.tone(F, T, n, phase=p) for p in (0.1, 1.0, 2.5)])
+    d[2] += 0.3 * rng.standard_normal(n)
+    G = fxlms.model_for_ratio(Gu, 0.8 * np.exp(0.9j), F)
+    v = np.vstack([np.convolve(row, G)[:n] for row in d])
+    sig = np.asarray(index, dtype=np.int64)
+    batch = sig.size
+    yd = fxlms.disturbance_output(Gd, d)
+    ysig = sig
+    if noisy:           # one yd row per run: every run its own group
+        yd = yd[sig] + 0.01 * rng.standard_normal((batch, n))
+        ysig = np.arange(batch, dtype=np.int64)
+    mu = np.geomspace(1e-3, 40.0, batch)
+    rng.shuffle(mu)
+    w0 = rng.standard_normal((batch, 2))
+    wt = np.broadcast_to(np.array(fxlms.ideal_compensator(Gu, Gd, F)), (batch, 2)).copy()
+    wt[0] = w0[0]                        # abs(eps(0)) = 0: the growth's 0/0 case
+    Au, Bu, Cu, Du = ss_arrays(Gu)
+    return (Au, Bu, Cu, Du, d, v, yd, sig, ysig, mu, w0, wt)
+
+
+@pytest.mark.parametrize("normalised", [False, True])
+@pytest.mark.parametrize("update_first", [False, True])
+@pytest.mark.parametrize("noisy", [False, True])
+def test_runs_side_by_side_equal_runs_one_by_one(plant, normalised, update_first, noisy):
+    """Groups of 1 to 17 runs on one signal: every statistic and every kept sample is
+    the one of the scalar loop, bit for bit (inf and nan where it overflows)."""
+    rng = np.random.default_rng(7)
+    index = np.repeat([0, 2, 1, 1, 0, 2, 1], [17, 1, 3, 4, 5, 9, 6])
+    args = _kernel_inputs(plant, index, noisy, rng)
+    batch, n, every = index.size, args[4].shape[1], 3
+    out = {}
+    for name, kernel, extra in (("lanes", simulation._fxlms_kernel, ()),
+                                ("plain", simulation._fxlms_runs, (0, batch))):
+        w = np.full((batch, n // every, 2), -7.0)
+        y = np.full((batch, n // every), -7.0)
+        stats = np.full((batch, 4), -7.0)
+        with np.errstate(all="ignore"):
+            kernel(*args, 50, -1.0, normalised, update_first, every, w, y, stats, *extra)
+        out[name] = (w, y, stats)
+    lanes, plain = out["lanes"], out["plain"]
+    final = plain[2][:, 0]               # the batch holds converging and overflowing runs
+    assert (final < 0.1).any() and not np.isfinite(final).all()
+    for a, b in zip(lanes, plain):
+        assert np.array_equal(a, b, equal_nan=True)
+
+
+def test_a_map_equals_its_runs_one_at_a_time(plant):
+    """convergence_map (40 step sizes a signal: side by side) against simulate on each
+    (angle, seed, step size) run alone."""
+    Gu, Gd = plant
+    phases, mus = np.array([-60.0, 30.0]), np.geomspace(0.01, 3.0, 6)
+    m = fxlms.convergence_map(Gu, Gd, F, phases, mus, seeds=2, n=300, start=20)
+    rng = np.random.default_rng(0)       # the map's draws, in its order
+    W = np.array(fxlms.ideal_compensator(Gu, Gd, F))
+    for i, ang in enumerate(phases):
+        g = fxlms.model_for_ratio(Gu, np.exp(1j * np.radians(ang)), F)
+        for s in range(2):
+            d = fxlms.tone(F, T, 300, phase=rng.uniform(0, 2 * np.pi))
+            v = signal.lfilter(g, [1.0], d)
+            a0 = rng.uniform(0, 2 * np.pi)
+            for j, mu in enumerate(mus / m.V**2):
+                with warnings.catch_warnings():      # the largest steps diverge
+                    warnings.simplefilter("ignore", fxlms.StepSizeWarning)
+                    run = fxlms.simulate(Gu, Gd, d, v, mu, start=20, w_true=W, keep=False,
+                                         w_init=W - [np.cos(a0), np.sin(a0)])
+                for field in FIELDS:
+                    assert np.array_equal(getattr(m, field)[i, j, s], getattr(run, field),
+                                          equal_nan=True), (field, i, j, s)
+
+
+@pytest.mark.parametrize("normalised", [False, True])
+@pytest.mark.parametrize("update_first", [False, True])
+def test_exact_mu_limit_equals_the_lapack_scan_and_bisection(plant, normalised,
+                                                             update_first):
+    """The limit from QR verdicts (LAPACK near 1) is the one of _first_unstable with
+    LAPACK's radius at every point, to the last bit, on angles across the sector."""
+    Gu, _ = plant
+    for ang in (-85.0, -40.0, 0.0, 45.0, 80.0):
+        G = fxlms.ratio_model(Gu, 1.3 * np.exp(1j * np.radians(ang)), F)
+        setup = floquet._floquet_tone(Gu, G, F)
+        unstable = lambda mu: floquet._floquet_rho(setup, mu, normalised, -1,
+                                                   update_first) >= 1.0
+        for scan in ({}, {"lo": 0.01, "hi": 10.0, "points_per_decade": 1}):
+            want = floquet._first_unstable(unstable, scan.get("lo", 1e-5),
+                                           scan.get("hi", 1e3),
+                                           scan.get("points_per_decade", 50), 50)
+            got = fxlms.exact_mu_limit(Gu, G, F, normalised=normalised,
+                                       update_first=update_first, **scan)
+            assert got == want and 0 < got < 1e3
+
+
+def test_exact_mu_limit_ends_of_the_scan(plant):
+    """lo already unstable gives 0.0, no unstable point up to hi gives hi, as before."""
+    Gu, _ = plant
+    G = fxlms.ratio_model(Gu, 1.0, F)
+    mu_star = fxlms.exact_mu_limit(Gu, G, F)
+    assert fxlms.exact_mu_limit(Gu, G, F, lo=2 * mu_star, hi=10 * mu_star) == 0.0
+    assert fxlms.exact_mu_limit(Gu, G, F, lo=1e-3 * mu_star, hi=0.5 * mu_star) == \
+        0.5 * mu_star
+
+
+def test_qr_verdict_hands_the_band_around_one_to_lapack(plant):
+    """Far from 1 QR decides (and agrees with LAPACK); within the band it does not."""
+    Gu, _ = plant
+    setup = floquet._floquet_tone(Gu, fxlms.ratio_model(Gu, 1.0, F), F)
+    (Au, Bu, Cu, Du), d, v, period = setup
+    mu_star = fxlms.exact_mu_limit(Gu, fxlms.ratio_model(Gu, 1.0, F), F)
+    for mu, want in ((0.5 * mu_star, 0), (2 * mu_star, 1), (mu_star, -1)):
+        Phi, verdict = floquet._qr_verdict(Au, Bu, Cu, Du, d, v, mu, False, -1.0, False,
+                                           floquet._LAPACK_BAND)
+        assert verdict == want
+        rho = np.abs(np.linalg.eigvals(Phi)).max()
+        assert want < 0 or (rho > 1) == bool(want)
+        assert want >= 0 or abs(rho - 1) < floquet._LAPACK_BAND
