@@ -139,3 +139,30 @@ def test_qr_verdict_hands_the_band_around_one_to_lapack(plant):
         rho = np.abs(np.linalg.eigvals(Phi)).max()
         assert want < 0 or (rho > 1) == bool(want)
         assert want >= 0 or abs(rho - 1) < floquet._LAPACK_BAND
+
+
+def _model13_one_k_at_a_time(P, f_hz, mu, V, normalised, phase=0.3):
+    """The per-sample matrices (13) built and multiplied one k at a time."""
+    c0, c1 = fxlms.two_tap(P, f_hz, T)
+    period = floquet._tone_period(f_hz, T)
+    v = V * np.cos(2 * np.pi * f_hz * T * np.arange(-2, period) + phase)
+    Phi = np.eye(2)
+    for k in range(2, period + 2):
+        x, x1 = v[[k, k - 1]], v[[k - 1, k - 2]]
+        g = mu / (x @ x) if normalised else mu
+        Phi = (np.eye(2) - g * np.outer(x, c0 * x + c1 * x1)) @ Phi
+    return float(np.max(np.abs(np.linalg.eigvals(Phi))) ** (1.0 / period))
+
+
+def test_model13_radii_equal_the_matrices_one_k_at_a_time():
+    """eq9/eq28 radii (all R(k) built at once) equal the loop over k to the last bit,
+    across P, step sizes and two tone periods (25 and 600 samples)."""
+    rng = np.random.default_rng(4)
+    for f_hz in (F, 13.0):
+        for _ in range(60):
+            P = rng.uniform(0.3, 3) * np.exp(1j * rng.uniform(-np.pi, np.pi))
+            mu, V = 10 ** rng.uniform(-3, 0.3), rng.uniform(0.5, 2)
+            assert fxlms.eq9_floquet_radius(P, f_hz, T, mu, V) == \
+                _model13_one_k_at_a_time(P, f_hz, mu, V, False)
+            assert fxlms.eq28_floquet_radius(P, f_hz, T, mu / 4) == \
+                _model13_one_k_at_a_time(P, f_hz, mu / 4, 1.0, True)

@@ -333,12 +333,16 @@ def _model13_radius(P, f_hz, Ts, mu, V, normalised, phase):
     c0, c1 = two_tap(P, f_hz, Ts)
     period = _tone_period(f_hz, Ts)
     v = V * np.cos(_omega_T(f_hz, Ts) * np.arange(-2, period) + float(phase))
+    x = np.stack([v[2:], v[1:-1]], axis=1)          # x(k), k = 2 .. period + 1
+    x1 = np.stack([v[1:-1], v[:-2]], axis=1)        # x(k - 1)
+    # all R(k) at once: the same elementwise operations as one k at a time; x @ x
+    # and the product stay the calls they were (BLAS may round them its own way)
+    g = np.array([mu / (xk @ xk) for xk in x]) if normalised else mu
+    R = np.eye(2) - np.reshape(g, (-1, 1, 1)) * (x[:, :, None] * (c0 * x + c1 * x1)[:, None, :])
     Phi = np.eye(2)
-    for k in range(2, period + 2):
-        x, x1 = v[[k, k - 1]], v[[k - 1, k - 2]]
-        g = mu / (x @ x) if normalised else mu
-        Phi = (np.eye(2) - g * np.outer(x, c0 * x + c1 * x1)) @ Phi
-    return float(np.max(np.abs(np.linalg.eigvals(Phi))) ** (1.0 / period))
+    for Rk in R:
+        Phi = Rk @ Phi
+    return _per_sample(Phi, period)
 
 
 def eq9_floquet_radius(P, f_hz, Ts, mu, V=1.0, phase=_FLOQUET_PHASE):
