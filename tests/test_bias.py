@@ -5,7 +5,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from adaptive_servo import bias, estimator, experiment, paper
+from adaptive_servo import bias, estimator, experiment, hdd, lti, paper
 
 R = dataclasses.replace
 
@@ -93,17 +93,33 @@ def test_bad_input(call, fragment):
         call()
 
 
+def _fixed_parts_reference(sc, noise, grid):
+    """bias._fixed_parts computed afresh, as it was before its parts were kept."""
+    from scipy import signal
+    tones, Ts, nz = np.asarray(sc.tones_hz, float), sc.Ts, sc.noise
+    with_noise = noise and (nz.nrro_rms or nz.measurement_rms)
+    w = (np.arange(grid) + 0.5) * np.pi / grid if with_noise else np.empty(0)
+    f = np.concatenate([tones, w / (2 * np.pi * Ts)])
+    C = lti.response_hz(hdd.controller(Ts=Ts), f)
+    H = lti.filter_response(*sc.bpf, f, Ts)
+    phi = None
+    if with_noise:
+        b, a = signal.butter(2, nz.nrro_corner_hz, fs=1.0 / Ts)
+        shape = np.abs(signal.freqz(b, a, worN=w)[1]) ** 2
+        phi = nz.nrro_rms**2 * shape / shape.mean() + nz.measurement_rms**2
+    return tones, w, f, C, H, phi
+
+
 def test_expected_autocorrelation_of_shared_parts_matches_a_fresh_evaluation():
-    # the mode-independent parts (controller, filter, noise spectrum) are computed once
-    # per tone set: after a scenario with other modes and noise, the expected R of the
-    # default scenario must still be the one built from freshly computed parts
+    # the mode-independent parts are kept (controller and filter per tone set and grid,
+    # the noise spectrum per noise model): after a scenario with other modes and noise,
+    # the expected R must still be the one built from freshly computed parts
     other = R(experiment.MODE1, modes=((7100.0, 0.02), (9800.0, 0.05)),
               noise=bias.scaled_noise(2.0))
     bias.expected_autocorrelation(other, 2)
-    sc = experiment.MODE1
-    for noise in (True, False):
-        fresh = bias._compute_fixed_parts(np.asarray(sc.tones_hz, float), sc.bpf,
-                                          sc.noise, noise, 1 << 13, sc.Ts)
+    for sc, noise in ((experiment.MODE1, True), (experiment.MODE1, False),
+                      (R(experiment.MODE1, noise=bias.scaled_noise(0.5)), True)):
+        fresh = _fixed_parts_reference(sc, noise, 1 << 13)
         expected = bias._autocorrelation(sc, np.arange(3), 1.0, fresh)
         got = bias.expected_autocorrelation(sc, 2, noise=noise)
         assert np.array_equal(got, expected)

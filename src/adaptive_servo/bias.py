@@ -126,25 +126,29 @@ def _fixed_parts(scenario, noise, grid):
 def _fixed_parts_of(tones, b, a, nz, with_noise, grid, Ts):
     # a chapter's scenarios differ in their modes and share the rest: the controller's
     # response on the 8192-point noise grid was most of an expected_autocorrelation
-    parts = _compute_fixed_parts(np.array(tones), (np.array(b), np.array(a)), nz,
-                                 with_noise, grid, Ts)
-    for part in parts:
-        if part is not None:
-            part.flags.writeable = False
-    return parts
-
-
-def _compute_fixed_parts(tones, bpf, nz, with_noise, grid, Ts):
-    w = (np.arange(grid) + 0.5) * np.pi / grid if with_noise else np.empty(0)  # midpoints of [0, pi]
-    f = np.concatenate([tones, w / (2 * np.pi * Ts)])
-    C = lti.response_hz(_controller(float(Ts)), f)
-    H = lti.filter_response(*bpf, f, Ts)
+    w, f, C, H = _frequency_parts(tones, b, a, with_noise, grid, Ts)
     phi = None
     if with_noise:
-        b, a_lp = signal.butter(2, nz.nrro_corner_hz, fs=1.0 / Ts)
-        shape = np.abs(signal.freqz(b, a_lp, worN=w)[1]) ** 2
+        b_lp, a_lp = signal.butter(2, nz.nrro_corner_hz, fs=1.0 / Ts)
+        shape = np.abs(signal.freqz(b_lp, a_lp, worN=w)[1]) ** 2
         phi = nz.nrro_rms**2 * shape / shape.mean() + nz.measurement_rms**2
+        phi.flags.writeable = False
+    tones = np.array(tones)
+    tones.flags.writeable = False
     return tones, w, f, C, H, phi
+
+
+@functools.lru_cache(maxsize=8)
+def _frequency_parts(tones, b, a, with_noise, grid, Ts):
+    """(noise grid w, frequencies f, C and H_BPF at f), read-only; shared by every
+    noise model (a study of the noise level changes only Phi)."""
+    w = (np.arange(grid) + 0.5) * np.pi / grid if with_noise else np.empty(0)  # midpoints of [0, pi]
+    f = np.concatenate([np.array(tones), w / (2 * np.pi * Ts)])
+    C = lti.response_hz(_controller(float(Ts)), f)
+    H = lti.filter_response(np.array(b), np.array(a), f, Ts)
+    for part in (w, f, C, H):
+        part.flags.writeable = False
+    return w, f, C, H
 
 
 def _autocorrelation(scenario, lags, amplitude, fixed, response=lti.response_hz):
