@@ -41,11 +41,12 @@ def tone_responses(record, tones_hz, Ts, amplitude=1.0):
     return (coef[:n] + 1j * coef[n:]) / positive("amplitude", amplitude)
 
 
-@functools.lru_cache(maxsize=4)
+@functools.lru_cache(maxsize=2)
 def _tone_basis(tones, Ts, n):
     """The fit's design matrix (cosines, then minus sines, per tone) for a record of n
     samples and its Gram matrix A^T A, read-only: a chapter fits many records of one
-    length against one tone set, and building A was most of each fit."""
+    length against one tone set, and building A was most of each fit.  Two are kept
+    (one is 9 MB for 18,000 samples and 31 tones)."""
     k = np.arange(n)
     w = 2 * np.pi * np.array(tones) * Ts
     A = np.hstack([np.cos(np.outer(k, w)), -np.sin(np.outer(k, w))])
