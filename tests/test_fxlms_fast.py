@@ -166,3 +166,20 @@ def test_model13_radii_equal_the_matrices_one_k_at_a_time():
                 _model13_one_k_at_a_time(P, f_hz, mu, V, False)
             assert fxlms.eq28_floquet_radius(P, f_hz, T, mu / 4) == \
                 _model13_one_k_at_a_time(P, f_hz, mu / 4, 1.0, True)
+
+
+def test_ratio_model_is_the_realisation_control_gives_the_fir(plant):
+    """ratio_model builds (g0 z + g1) / z directly: the same A, B, C, D (bits, sign of
+    A's zero included) and dt as converting the transfer function with control."""
+    import control
+    Gu, _ = plant
+    rng = np.random.default_rng(5)
+    for _ in range(200):
+        P = 10 ** rng.uniform(-2, 2) * np.exp(1j * rng.uniform(-np.pi, np.pi))
+        got = fxlms.ratio_model(Gu, P, F)
+        want = control.ss(control.tf(list(fxlms.model_for_ratio(Gu, P, F)), [1.0, 0.0],
+                                     Gu.dt))
+        for m in "ABCD":
+            assert getattr(got, m).tobytes() == getattr(want, m).tobytes()
+            assert getattr(got, m).shape == getattr(want, m).shape
+        assert got.dt == want.dt and abs(fxlms.ratio(Gu, got, F) - P) < 1e-12 * abs(P)

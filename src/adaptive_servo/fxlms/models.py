@@ -99,8 +99,10 @@ def model_for_ratio(Gu, P, f_hz):
 
 def ratio_model(Gu, P, f_hz):
     """:func:`model_for_ratio` as a ``control.StateSpace`` at Gu's dt, ready for simulation."""
-    g = model_for_ratio(Gu, P, f_hz)
-    return control.ss(control.tf(list(g), [1.0, 0.0], Gu.dt))
+    g0, g1 = model_for_ratio(Gu, P, f_hz)
+    # (g0 z + g1) / z realised as control.ss(control.tf(...)) realises it (A = -0.0
+    # included), built directly: the conversion cost 13 times the result
+    return control.ss([[-0.0]], [[1.0]], [[g1]], [[g0]], Gu.dt)
 
 
 def tf_coefficients(sys):
