@@ -166,3 +166,18 @@ def test_ultimate_error_and_excursion_threshold(x):
     assert theorem.ultimate_error(x, mus[i], lam_star) > 1
     assert theorem.ultimate_error(x, mus[i - 1], lam_star) <= 1
     assert np.isnan(theorem.excursion_threshold(x, mus[:3], lam_star))
+
+
+def test_every_window_gets_its_own_excitation_level():
+    # window_assumptions and bound_infimum share one running sum over all windows:
+    # each delta(h) must still be the smallest h-sample energy of the record (36)
+    x = np.random.default_rng(7).standard_normal(600) * np.linspace(0.2, 1.0, 600)
+    windows = theorem.window_assumptions(x, h_values=[1, 5, 37, 150])
+    for a in windows:
+        brute = min(np.sum(x[k:k + a.h] ** 2) for k in range(x.size - a.h + 1))
+        assert a.delta == pytest.approx(brute, rel=1e-9)
+        assert a.delta == theorem.excitation_level(x, a.h)
+    assert len({a.delta for a in windows}) == 4
+    value, best = theorem.bound_infimum(x, h_values=[1, 5, 37, 150])
+    assert value == min(a.M * a.h / a.delta for a in windows)
+    assert best.h in (1, 5, 37, 150)

@@ -26,9 +26,14 @@ def q(x, lam_star):
 def excitation_level(x, h):
     """delta(h) = min_k sum_{i=k+1}^{k+h} x_i^2, eq. (36), over the record."""
     x = finite_array("x", x, ndim=1)
-    h = count("h", h, 1, x.size)
+    return _excitation_levels(x, [count("h", h, 1, x.size)])[0]
+
+
+def _excitation_levels(x, h_values):
+    """delta(h) of (36) for each h of ``h_values`` (each in [1, x.size]): one running sum
+    of x^2 serves every window (the callers try up to 200 windows on one record)."""
     c = np.concatenate([[0.0], np.cumsum(x * x)])
-    return float(np.min(c[h:] - c[:-h]))
+    return [float(np.min(c[h:] - c[:-h])) for h in h_values]
 
 
 @dataclass(frozen=True)
@@ -158,8 +163,9 @@ def window_assumptions(x, lam_star=None, h_values=None):
     if h_values is None:
         h_values = np.unique(np.geomspace(2, min(x.size // 4, 20000), 60).astype(int))
     gamma, M = float(np.max(x * x)), float(np.max(np.abs(q(x, lam_star))))  # as measure
-    found = (Assumptions(gamma=gamma, h=int(h), delta=excitation_level(x, h), M=M,
-                         lam_star=float(lam_star)) for h in h_values)
+    h_values = [count("h", h, 1, x.size) for h in h_values]
+    found = (Assumptions(gamma=gamma, h=int(h), delta=delta, M=M, lam_star=float(lam_star))
+             for h, delta in zip(h_values, _excitation_levels(x, h_values)))
     return [a for a in found if a.delta > 0]
 
 
@@ -195,8 +201,8 @@ def bound_infimum(x, lam_star=None, h_values=None):
     h_values = _window_grid(x.size) if h_values is None else np.asarray(h_values, int)
     M = float(np.max(np.abs(q(x, lam_star))))
     best = None
-    for h in h_values:
-        delta = excitation_level(x, h)
+    deltas = _excitation_levels(x, [count("h", h, 1, x.size) for h in h_values])
+    for h, delta in zip(h_values, deltas):
         if delta > 0 and (best is None or M * h / delta < best[0]):
             best = (M * h / delta, int(h), delta)
     if best is None:
