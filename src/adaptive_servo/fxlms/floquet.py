@@ -48,12 +48,13 @@ def _transition_kernel(Au, Bu, Cu, Du, d, v, mu, normalised, sign, update_first=
             for i in range(nu):
                 for j in range(nu):
                     M[2 + i, 2 + j] = Au[i, j] + c * Bu[i] * Cu[j]
-        for i in range(m):
-            for j in range(m):
-                acc = 0.0
-                for r in range(m):
-                    acc += M[i, r] * Phi[r, j]
-                nxt[i, j] = acc
+        for i in range(m):        # each entry 0.0 + sum over r in order; j innermost
+            for j in range(m):    # so that a row is formed in vector instructions
+                nxt[i, j] = 0.0
+            for r in range(m):
+                a = M[i, r]
+                for j in range(m):
+                    nxt[i, j] += a * Phi[r, j]
         Phi, nxt = nxt, Phi
     return Phi
 
@@ -237,10 +238,11 @@ decides a verdict of :func:`exact_mu_limit`; outside it a compiled QR's radius d
 def _qr_verdict(Au, Bu, Cu, Du, d, v, mu, normalised, sign, update_first, band):
     """The transition of :func:`_transition_kernel` at mu and its verdict from a
     compiled QR radius q: 1 unstable (q > 1 + band), 0 stable (q < 1 - band), -1 for
-    LAPACK to decide (nearer, QR failed, or Phi not finite: QR would not end there)."""
+    LAPACK to decide (nearer, or QR failed), -2 if Phi is not finite (QR would not
+    end, numpy.linalg.eigvals raises)."""
     Phi = _transition_kernel(Au, Bu, Cu, Du, d, v, mu, normalised, sign, update_first)
     if not np.isfinite(Phi).all():
-        return Phi, -1
+        return Phi, -2
     q = np.empty(1)
     qr_radius(Phi.reshape(1, Phi.shape[0], Phi.shape[1]), q)
     if q[0] > 1.0 + band:
@@ -266,7 +268,7 @@ def _scan_qr(Au, Bu, Cu, Du, d, v, normalised, sign, update_first, grid, i, band
 def _bisect_qr(Au, Bu, Cu, Du, d, v, normalised, sign, update_first, a, b, left, band):
     """The bisection of :func:`_first_unstable` from (a, b) with ``left`` steps, while
     :func:`_qr_verdict` decides: (a, b, steps left, transition at the undecided
-    midpoint or an empty one when done)."""
+    midpoint or an empty one when done, its verdict)."""
     while left > 0:
         mid = np.sqrt(a * b)
         if mid == a or mid == b:
@@ -274,9 +276,20 @@ def _bisect_qr(Au, Bu, Cu, Du, d, v, normalised, sign, update_first, a, b, left,
         Phi, verdict = _qr_verdict(Au, Bu, Cu, Du, d, v, mid, normalised, sign,
                                    update_first, band)
         if verdict < 0:
-            return a, b, left, Phi
+            return a, b, left, Phi, verdict
         a, b, left = (a, mid, left - 1) if verdict else (mid, b, left - 1)
-    return a, b, 0, np.empty((0, 0))
+    return a, b, 0, np.empty((0, 0)), 0
+
+
+def _lapack_unstable(Phi, verdict, period):
+    """``_per_sample(Phi, period) >= 1.0`` for a transition :func:`_qr_verdict` left
+    to LAPACK (verdict -1: finite, so the gufunc is called directly)."""
+    if verdict == -1 and _EIGVALS is not None:
+        with np.errstate(all="ignore"):
+            m = np.abs(_EIGVALS(Phi, signature="d->D")).max()
+        if m == m:                     # not nan: LAPACK converged
+            return float(m ** (1.0 / period)) >= 1.0
+    return _per_sample(Phi, period) >= 1.0
 
 
 def _floquet_first_unstable(setup, normalised, update_first, lo, hi, points_per_decade,
@@ -294,7 +307,7 @@ def _floquet_first_unstable(setup, normalised, update_first, lo, hi, points_per_
     i = 0
     while True:
         i, verdict, Phi = _scan_qr(*args, grid, i, _LAPACK_BAND)
-        if verdict >= 0 or _per_sample(Phi, period) >= 1.0:
+        if verdict >= 0 or _lapack_unstable(Phi, verdict, period):
             break
         i += 1
     if i == grid.size:
@@ -303,11 +316,11 @@ def _floquet_first_unstable(setup, normalised, update_first, lo, hi, points_per_
         return 0.0
     a, b, left = grid[i - 1], grid[i], iterations
     while True:
-        a, b, left, Phi = _bisect_qr(*args, a, b, left, _LAPACK_BAND)
+        a, b, left, Phi, verdict = _bisect_qr(*args, a, b, left, _LAPACK_BAND)
         if not Phi.size:
             return float(a)
         mid = np.sqrt(a * b)
-        a, b, left = (a, mid, left - 1) if _per_sample(Phi, period) >= 1.0 else (
+        a, b, left = (a, mid, left - 1) if _lapack_unstable(Phi, verdict, period) else (
             mid, b, left - 1)
 
 
