@@ -183,3 +183,25 @@ def test_ratio_model_is_the_realisation_control_gives_the_fir(plant):
             assert getattr(got, m).tobytes() == getattr(want, m).tobytes()
             assert getattr(got, m).shape == getattr(want, m).shape
         assert got.dt == want.dt and abs(fxlms.ratio(Gu, got, F) - P) < 1e-12 * abs(P)
+
+
+def test_transitions_side_by_side_equal_one_at_a_time(plant):
+    """_transition_lanes (the scan's step sizes together) against _transition_kernel
+    for each step size, to the last bit, periods 25 and 600, both algorithms and
+    timings, 1 to 8 step sizes, from stable to overflowing."""
+    Gu, _ = plant
+    rng = np.random.default_rng(6)
+    for f_hz in (F, 7.0):
+        G = fxlms.ratio_model(Gu, 1.7 * np.exp(1j * rng.uniform(-3, 3)), f_hz)
+        (Au, Bu, Cu, Du), d, v, _ = floquet._floquet_tone(Gu, G, f_hz)
+        for normalised in (False, True):
+            for update_first in (False, True):
+                for size in (1, 3, 8):
+                    mus = 10 ** rng.uniform(-5, 1.5, size)
+                    with np.errstate(all="ignore"):
+                        got = floquet._transition_lanes(Au, Bu, Cu, Du, d, v, mus,
+                                                        normalised, -1.0, update_first)
+                        want = [floquet._transition_kernel(Au, Bu, Cu, Du, d, v, mu,
+                                                           normalised, -1.0,
+                                                           update_first) for mu in mus]
+                    assert got.tobytes() == np.array(want).tobytes()

@@ -70,6 +70,68 @@ def _transition_kernels(Au, Bu, Cu, Du, d, v, mus, normalised, sign, update_firs
     return out
 
 
+@njit(cache=True, error_model="numpy")
+def _transition_lanes(Au, Bu, Cu, Du, d, v, mus, normalised, sign, update_first):
+    """:func:`_transition_kernel` for each step size in ``mus`` (out[l] for mus[l]),
+    the step sizes advanced side by side: the loops over them compile to vector
+    instructions, and each product sees the operations of the one-at-a-time kernel
+    in the same order, so the same numbers."""
+    nu = Au.shape[0]
+    m = 2 + nu
+    L = mus.size
+    P = np.zeros((m, m, L))       # P[i, j, l]: entry (i, j) of the product for mus[l]
+    M = np.zeros((m, m, L))
+    nxt = np.empty((m, m, L))
+    sg = np.empty(L)
+    c = np.empty(L)
+    for i in range(m):
+        for l in range(L):
+            P[i, i, l] = 1.0
+    for i in range(nu):
+        for j in range(nu):
+            for l in range(L):
+                M[2 + i, 2 + j, l] = Au[i, j]
+    for k in range(1, d.size):
+        x0, x1 = v[k], v[k - 1]
+        dk, dk1 = d[k], d[k - 1]
+        den = x0 * x0 + x1 * x1
+        for l in range(L):
+            sg[l] = sign * (mus[l] / den if normalised else mus[l])
+        for l in range(L):
+            M[0, 0, l] = 1.0 + sg[l] * Du * x0 * dk
+            M[0, 1, l] = sg[l] * Du * x0 * dk1
+            M[1, 0, l] = sg[l] * Du * x1 * dk
+            M[1, 1, l] = 1.0 + sg[l] * Du * x1 * dk1
+        for j in range(nu):
+            for l in range(L):
+                M[0, 2 + j, l] = sg[l] * x0 * Cu[j]
+                M[1, 2 + j, l] = sg[l] * x1 * Cu[j]
+                M[2 + j, 0, l] = Bu[j] * dk
+                M[2 + j, 1, l] = Bu[j] * dk1
+        if update_first:
+            for l in range(L):
+                c[l] = sg[l] * (dk * x0 + dk1 * x1)
+            for i in range(nu):
+                for j in range(nu):
+                    for l in range(L):
+                        M[2 + i, 2 + j, l] = Au[i, j] + c[l] * Bu[i] * Cu[j]
+        for i in range(m):
+            for j in range(m):
+                for l in range(L):
+                    nxt[i, j, l] = 0.0
+            for r in range(m):
+                for j in range(m):
+                    for l in range(L):
+                        nxt[i, j, l] += M[i, r, l] * P[r, j, l]
+        P, nxt = nxt, P
+    out = np.empty((L, m, m))
+    for l in range(L):
+        for i in range(m):
+            for j in range(m):
+                out[l, i, j] = P[i, j, l]
+    return out
+
+
 def transition_matrix(Gu, d, v, mu, *, normalised=False, update_sign=-1, update_first=False):
     """Exact one-pass transition of the homogeneous FXLMS loop along given d and v.
 
@@ -241,26 +303,39 @@ def _qr_verdict(Au, Bu, Cu, Du, d, v, mu, normalised, sign, update_first, band):
     LAPACK to decide (nearer, or QR failed), -2 if Phi is not finite (QR would not
     end, numpy.linalg.eigvals raises)."""
     Phi = _transition_kernel(Au, Bu, Cu, Du, d, v, mu, normalised, sign, update_first)
+    return Phi, _verdict_of(Phi.reshape(1, Phi.shape[0], Phi.shape[1]), np.empty(1),
+                            band)
+
+
+_SCAN_LANES = 8
+"""Step sizes of the scan of :func:`exact_mu_limit` formed side by side."""
+
+
+@njit(cache=True)
+def _verdict_of(Phi, q, band):
+    """The verdict of :func:`_qr_verdict` for Phi (1, m, m), q a scratch (1,) array."""
     if not np.isfinite(Phi).all():
-        return Phi, -2
-    q = np.empty(1)
-    qr_radius(Phi.reshape(1, Phi.shape[0], Phi.shape[1]), q)
+        return -2
+    qr_radius(Phi, q)
     if q[0] > 1.0 + band:
-        return Phi, 1
+        return 1
     if 0.0 <= q[0] < 1.0 - band:
-        return Phi, 0
-    return Phi, -1
+        return 0
+    return -1
 
 
 @njit(cache=True)
 def _scan_qr(Au, Bu, Cu, Du, d, v, normalised, sign, update_first, grid, i, band):
     """First index j >= i of ``grid`` not decided stable by :func:`_qr_verdict`, with
     its transition and verdict (j = grid.size, verdict 0 if there is none)."""
-    for j in range(i, grid.size):
-        Phi, verdict = _qr_verdict(Au, Bu, Cu, Du, d, v, grid[j], normalised, sign,
-                                   update_first, band)
-        if verdict != 0:
-            return j, verdict, Phi
+    q = np.empty(1)
+    for j0 in range(i, grid.size, _SCAN_LANES):
+        Phis = _transition_lanes(Au, Bu, Cu, Du, d, v, grid[j0:j0 + _SCAN_LANES],
+                                 normalised, sign, update_first)
+        for l in range(Phis.shape[0]):
+            verdict = _verdict_of(Phis[l:l + 1], q, band)
+            if verdict != 0:
+                return j0 + l, verdict, Phis[l].copy()
     return grid.size, 0, np.empty((0, 0))
 
 
