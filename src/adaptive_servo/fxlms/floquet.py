@@ -61,12 +61,13 @@ def _transition_kernel(Au, Bu, Cu, Du, d, v, mu, normalised, sign, update_first=
 
 @njit(cache=True)
 def _transition_kernels(Au, Bu, Cu, Du, d, v, mus, normalised, sign, update_first):
-    """:func:`_transition_kernel` for each step size in ``mus``, in one compiled call."""
+    """:func:`_transition_kernel` for each step size in ``mus``, in one compiled call
+    (by :func:`_transition_lanes`, 64 step sizes at a time)."""
     m = 2 + Au.shape[0]
     out = np.empty((mus.size, m, m))
-    for i in range(mus.size):
-        out[i] = _transition_kernel(Au, Bu, Cu, Du, d, v, mus[i], normalised, sign,
-                                    update_first)
+    for i in range(0, mus.size, 64):
+        out[i:i + 64] = _transition_lanes(Au, Bu, Cu, Du, d, v, mus[i:i + 64], normalised,
+                                          sign, update_first)
     return out
 
 
