@@ -8,7 +8,7 @@ import pytest
 from scipy import signal
 
 from adaptive_servo import fxlms, paper
-from adaptive_servo.fxlms import floquet, simulation
+from adaptive_servo.fxlms import _transitions, floquet, simulation
 from adaptive_servo.lti import ss_arrays
 
 T = 1.0 / paper.FX_SAMPLING_HZ
@@ -133,8 +133,8 @@ def test_qr_verdict_hands_the_band_around_one_to_lapack(plant):
     (Au, Bu, Cu, Du), d, v, period = setup
     mu_star = fxlms.exact_mu_limit(Gu, fxlms.ratio_model(Gu, 1.0, F), F)
     for mu, want in ((0.5 * mu_star, 0), (2 * mu_star, 1), (mu_star, -1)):
-        Phi, verdict = floquet._qr_verdict(Au, Bu, Cu, Du, d, v, mu, False, -1.0, False,
-                                           floquet._LAPACK_BAND)
+        Phi, verdict = _transitions._qr_verdict(Au, Bu, Cu, Du, d, v, mu, False, -1.0,
+                                                False, floquet._LAPACK_BAND)
         assert verdict == want
         rho = np.abs(np.linalg.eigvals(Phi)).max()
         assert want < 0 or (rho > 1) == bool(want)
@@ -199,9 +199,9 @@ def test_transitions_side_by_side_equal_one_at_a_time(plant):
                 for size in (1, 3, 8):
                     mus = 10 ** rng.uniform(-5, 1.5, size)
                     with np.errstate(all="ignore"):
-                        got = floquet._transition_lanes(Au, Bu, Cu, Du, d, v, mus,
-                                                        normalised, -1.0, update_first)
-                        want = [floquet._transition_kernel(Au, Bu, Cu, Du, d, v, mu,
-                                                           normalised, -1.0,
-                                                           update_first) for mu in mus]
+                        got = _transitions._transition_lanes(
+                            Au, Bu, Cu, Du, d, v, mus, normalised, -1.0, update_first)
+                        want = [_transitions._transition_kernel(
+                            Au, Bu, Cu, Du, d, v, mu, normalised, -1.0, update_first)
+                            for mu in mus]
                     assert got.tobytes() == np.array(want).tobytes()
