@@ -313,15 +313,20 @@ def closed_loop(plant_arrays, controller):
     return M, Be, Bd, Cpes, np.full(n, -1.0)
 
 
-def spectral_radius(M):
-    """Largest eigenvalue modulus of each matrix of a batch (n, m, m)."""
+def _square_batch(M):
+    """``M`` as a finite numeric batch of square matrices (n, m, m), or a named error."""
     M = np.asarray(M)
     if M.dtype.kind not in "biufc":
         raise TypeError(f"M must be a numeric batch of square matrices, got dtype {M.dtype}")
     if M.ndim != 3 or M.shape[1] != M.shape[2] or not np.isfinite(M).all():
         raise ValueError(f"M must be a finite batch of square matrices (n, m, m), got shape "
                          f"{M.shape}")
-    return np.max(np.abs(np.linalg.eigvals(M)), axis=1)
+    return M
+
+
+def spectral_radius(M):
+    """Largest eigenvalue modulus of each matrix of a batch (n, m, m)."""
+    return np.max(np.abs(np.linalg.eigvals(_square_batch(M))), axis=1)
 
 
 def is_stable(M, margin=1e-6):
@@ -332,13 +337,8 @@ def is_stable(M, margin=1e-6):
     radius decides.  Both are backward stable: on the study_fleet closed loops their
     radii agree to 1.2e-12 (its worst, an ill-conditioned mode), far inside the margin.
     """
-    M = np.asarray(M)
     margin = in_range("margin", margin, 0.0, 0.5, low_open=True)
-    if M.dtype.kind not in "biufc":
-        raise TypeError(f"M must be a numeric batch of square matrices, got dtype {M.dtype}")
-    if M.ndim != 3 or M.shape[1] != M.shape[2] or not np.isfinite(M).all():
-        raise ValueError(f"M must be a finite batch of square matrices (n, m, m), got shape "
-                         f"{M.shape}")
+    M = _square_batch(M)
     rho = np.full(M.shape[0], -1.0)
     if M.dtype.kind != "c" and M.shape[1] > 0:
         qr_radius(np.ascontiguousarray(M, float), rho)
