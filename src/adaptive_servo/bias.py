@@ -99,11 +99,6 @@ def noise_alone(scenario):
 
 # --- the closed-loop bias of lambda*, taken apart ----------------------------------------
 
-@functools.lru_cache(maxsize=8)
-def _controller(Ts):
-    return hdd.controller(Ts=Ts)
-
-
 @functools.lru_cache(maxsize=64)
 def _plant(modes, Ts):
     # an inverse search asks for the same plants again: its noisy and noise-free
@@ -144,7 +139,7 @@ def _frequency_parts(tones, b, a, with_noise, grid, Ts):
     noise model (a study of the noise level changes only Phi)."""
     w = (np.arange(grid) + 0.5) * np.pi / grid if with_noise else np.empty(0)  # midpoints of [0, pi]
     f = np.concatenate([np.array(tones), w / (2 * np.pi * Ts)])
-    C = lti.response_hz(_controller(float(Ts)), f)
+    C = lti.response_hz(experiment._default_controller(float(Ts)), f)
     H = lti.filter_response(np.array(b), np.array(a), f, Ts)
     for part in (w, f, C, H):
         part.flags.writeable = False

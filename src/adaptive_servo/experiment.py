@@ -190,7 +190,8 @@ def tone_amplitudes(scenario, amplitude=1.0):
 
 
 @functools.lru_cache(maxsize=4)
-def _controller(Ts):
+def _default_controller(Ts):
+    """hdd.controller() at Ts, built once (here and in bias); not to be modified."""
     return hdd.controller(Ts=Ts)
 
 
@@ -200,7 +201,7 @@ def _excitation_to_pes_gain(modes, Ts, tones_hz):
     (the same plant, controller and feedback), its controller built once per Ts.  A
     chapter asks for one scenario's tone amplitudes several times (lambda* (21) and
     the strongest tone) and for hundreds of scenarios with one controller."""
-    to_pes = -control.feedback(hdd.plant(modes, Ts=Ts), _controller(Ts), sign=-1)
+    to_pes = -control.feedback(hdd.plant(modes, Ts=Ts), _default_controller(Ts), sign=-1)
     gain = np.abs(lti.response_hz(to_pes, np.array(tones_hz)))
     gain.flags.writeable = False
     return gain
