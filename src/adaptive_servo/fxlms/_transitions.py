@@ -164,20 +164,3 @@ def _scan_qr(Au, Bu, Cu, Du, d, v, normalised, sign, update_first, grid, i, band
             if verdict != 0:
                 return j0 + l, verdict, Phis[l].copy()
     return grid.size, 0, np.empty((0, 0))
-
-
-@njit(cache=True)
-def _bisect_qr(Au, Bu, Cu, Du, d, v, normalised, sign, update_first, a, b, left, band):
-    """The bisection of :func:`_first_unstable` from (a, b) with ``left`` steps, while
-    :func:`_qr_verdict` decides: (a, b, steps left, transition at the undecided
-    midpoint or an empty one when done, its verdict)."""
-    while left > 0:
-        mid = np.sqrt(a * b)
-        if mid == a or mid == b:
-            break
-        Phi, verdict = _qr_verdict(Au, Bu, Cu, Du, d, v, mid, normalised, sign,
-                                   update_first, band)
-        if verdict < 0:
-            return a, b, left, Phi, verdict
-        a, b, left = (a, mid, left - 1) if verdict else (mid, b, left - 1)
-    return a, b, 0, np.empty((0, 0)), 0

@@ -7,7 +7,7 @@ import numpy as np
 
 from .._checks import count, finite, finite_array, finite_complex, positive, positive_array, system
 from ..lti import response_hz, shared_dt, ss_arrays
-from ._transitions import _bisect_qr, _scan_qr, _transition_kernel, _transition_kernels
+from ._transitions import _qr_verdict, _scan_qr, _transition_kernel, _transition_kernels
 from .models import _omega_T, two_tap
 from .simulation import _check_timing
 
@@ -163,6 +163,12 @@ def _first_unstable(unstable, lo, hi, points_per_decade, iterations):
     """
     grid, iterations = _scan_grid(lo, hi, points_per_decade, iterations)
     bad = next((i for i, mu in enumerate(grid) if unstable(mu)), None)
+    return _bisect(unstable, grid, bad, hi, iterations)
+
+
+def _bisect(unstable, grid, bad, hi, iterations):
+    """The end of :func:`_first_unstable` once the scan found grid[bad] unstable (bad
+    None: nothing was): bisection in log mu against the stable neighbour."""
     if bad is None:
         return float(hi)
     if bad == 0:
@@ -205,23 +211,16 @@ def _floquet_first_unstable(setup, normalised, update_first, lo, hi, points_per_
     args = (Au, Bu, Cu, Du, d, v, bool(normalised), -1.0, bool(update_first))
     grid, iterations = _scan_grid(lo, hi, points_per_decade, iterations)
     i = 0
-    while True:
+    while True:              # the scan, its step sizes side by side in compiled code
         i, verdict, Phi = _scan_qr(*args, grid, i, _LAPACK_BAND)
         if verdict >= 0 or _lapack_unstable(Phi, verdict, period):
             break
         i += 1
-    if i == grid.size:
-        return float(hi)
-    if i == 0:
-        return 0.0
-    a, b, left = grid[i - 1], grid[i], iterations
-    while True:
-        a, b, left, Phi, verdict = _bisect_qr(*args, a, b, left, _LAPACK_BAND)
-        if not Phi.size:
-            return float(a)
-        mid = np.sqrt(a * b)
-        a, b, left = (a, mid, left - 1) if _lapack_unstable(Phi, verdict, period) else (
-            mid, b, left - 1)
+
+    def unstable(mu):
+        Phi, verdict = _qr_verdict(*args[:6], mu, *args[6:], _LAPACK_BAND)
+        return verdict == 1 or verdict < 0 and _lapack_unstable(Phi, verdict, period)
+    return _bisect(unstable, grid, None if i == grid.size else i, hi, iterations)
 
 
 def exact_mu_limit(Gu, Gu_hat, f_hz, *, normalised=False, update_first=False, lo=1e-5,
