@@ -68,12 +68,17 @@ def test_paper_loop_is_the_loop_of_hdd():
     assert abs(printed.margins().crossover_hz - loop.margins().crossover_hz) > 20.0
 
 
-def test_response_in_blocks_is_response_hz_to_the_last_bit(paper_loop):
-    """Loop.response splits long grids into blocks of 512 frequencies; every solve is
-    its own, so the numbers are response_hz's exactly (1300 points: three blocks)."""
+def test_response_in_blocks_is_one_batched_solve_to_the_last_bit(paper_loop):
+    """lti.response_hz solves zI - A in blocks of 512 frequencies; every solve is its
+    own, so the numbers are those of one batched solve over all of them (1300 points:
+    three blocks)."""
     f = np.geomspace(10.0, 0.49 / TS, 1300)
     for of in ("open_loop", "excitation_to_pes"):
-        system = getattr(paper_loop, of)()
-        assert np.array_equal(paper_loop.response(f, of), lti.response_hz(system, f))
+        sys = control.ss(getattr(paper_loop, of)())
+        A, B, C, D = (np.asarray(m, complex) for m in (sys.A, sys.B, sys.C, sys.D))
+        z = np.exp(2j * np.pi * f * TS)
+        X = np.linalg.solve(z[:, None, None] * np.eye(A.shape[0]) - A,
+                            np.broadcast_to(B, (f.size,) + B.shape))
+        assert np.array_equal(paper_loop.response(f, of), (C @ X)[:, 0, 0] + D[0, 0])
     with pytest.raises(ValueError, match="f_hz"):
         paper_loop.response(np.full(600, np.nan))

@@ -15,7 +15,7 @@ import control
 import numpy as np
 
 from . import hdd
-from ._checks import finite_array, notch_list
+from ._checks import notch_list
 from .lti import response_hz, sampling_period
 
 
@@ -99,13 +99,7 @@ class Loop:
                    "sensitivity": self.sensitivity, "excitation_to_pes": self.excitation_to_pes}
         if of not in systems:
             raise ValueError(f"of must be one of {sorted(systems)}, got {of!r}")
-        sys, f = systems[of](), finite_array("f_hz", f_hz, ndim=(0, 1))
-        # response_hz stacks zI - A for every frequency at once: a 35-state loop on 8000
-        # points would take 160 MB; blocks of 512 give the same numbers (each solve is
-        # its own) without paging that memory in
-        if f.ndim == 0 or f.size <= 512:
-            return response_hz(sys, f)
-        return np.concatenate([response_hz(sys, f[i:i + 512]) for i in range(0, f.size, 512)])
+        return response_hz(systems[of](), f_hz)
 
     def is_stable(self):
         """True when the closed loop has every pole strictly inside the unit circle."""

@@ -41,11 +41,14 @@ def response_hz(sys, f_hz):
     A, B, C, D = (np.asarray(m, complex) for m in (sys.A, sys.B, sys.C, sys.D))
     z = np.exp(2j * np.pi * f * Ts)
     n = A.shape[0]
-    if n == 0:
-        resp = np.full(f.shape, D[0, 0])
-    else:
-        X = np.linalg.solve(z[:, None, None] * np.eye(n) - A, np.broadcast_to(B, (len(f), n, 1)))
-        resp = (C @ X)[:, 0, 0] + D[0, 0]
+    resp = np.full(f.shape, D[0, 0])
+    # zI - A is stacked per frequency; in blocks of 512 a 35-state loop on 8000 points
+    # needs 10 MB instead of 160 MB, and each solve is its own, so the numbers are the same
+    for lo in range(0, f.size if n else 0, 512):
+        zb = z[lo:lo + 512]
+        X = np.linalg.solve(zb[:, None, None] * np.eye(n) - A,
+                            np.broadcast_to(B, (zb.size, n, 1)))
+        resp[lo:lo + 512] = (C @ X)[:, 0, 0] + D[0, 0]
     return resp if np.ndim(f_hz) else resp[0]
 
 
