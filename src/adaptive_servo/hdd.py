@@ -299,7 +299,9 @@ def perturbed_loop(gain=1.0, extra_delay=0.0, modes=DEFAULT_MODES, ctrl=None, no
     gain = positive("gain", gain)
     extra_delay = finite("extra_delay", extra_delay)
     Td = in_range("Td + extra_delay", paper.TD + extra_delay, 0.0, paper.TS, high_open=True)
-    loop = controller() if ctrl is None else ctrl if system("ctrl", ctrl) else None
+    if ctrl is not None:
+        system("ctrl", ctrl)
+    loop = controller() if ctrl is None else ctrl
     for b, a in notch_list("notches", notches):
         loop = control.series(loop, _notch_system(b, a, paper.TS))
     return control.series(loop, plant(modes, paper.KA * gain, paper.TS, Td))
@@ -442,4 +444,5 @@ def is_stable(sys):
 
 def closed_loop_stable(loop):
     """Stability of the unity feedback loop 1/(1 + L)."""
-    return bool(system("loop", loop)) and is_stable(control.feedback(control.ss(loop), 1, sign=-1))
+    system("loop", loop)
+    return is_stable(control.feedback(control.ss(loop), 1, sign=-1))
