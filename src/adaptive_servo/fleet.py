@@ -217,16 +217,11 @@ def notches_from_lambda(lam, depth_db=paper.NOTCH_DEPTH_DB, xi=paper.NOTCH_XI, T
     lam = np.atleast_1d(finite_array("lam", lam, ndim=(0, 1)))
     if lam.size == 0:
         raise ValueError("lam must hold at least one lambda*, got an empty array")
-    # notch.from_lambda validates (on the first lam outside (-1, 1), if any); its
-    # operations of (61), in its order, on the whole array give its numbers bit for bit
+    # notch.from_lambda validates (on the first lam outside (-1, 1), if any); its (61)
+    # then runs on the whole array
     bad = np.nonzero(~((lam > -1) & (lam < 1)))[0]
     notch.from_lambda(float(lam[bad[0] if bad.size else 0]), Ts, depth_db, xi)
-    depth, xi = 10.0 ** (float(depth_db) / 20.0), float(xi)
-    s = np.sqrt(1 - lam * lam)
-    den = 1 + xi * s
-    b = np.column_stack([1 + xi * depth * s, -2 * lam, 1 - xi * depth * s]) / den[:, None]
-    a = np.column_stack([np.ones_like(lam), -2 * lam / den, (1 - xi * s) / den])
-    return b, a
+    return notch._coefficients_61(lam, notch._depth_factor(depth_db), float(xi))
 
 
 # --- a drawn fleet and the notch strategies evaluated on it ------------------------------

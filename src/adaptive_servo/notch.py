@@ -69,12 +69,17 @@ def from_lambda(lam, Ts, depth_db, xi):
     """
     lam = in_range("lam", lam, -1.0, 1.0, low_open=True, high_open=True)
     positive("Ts", Ts)
-    depth = _depth_factor(depth_db)
-    xi = positive("xi", xi)
+    return _coefficients_61(lam, _depth_factor(depth_db), positive("xi", xi))
+
+
+def _coefficients_61(lam, depth, xi):
+    """(b, a) of (61) for checked lambda*: a float, or an array (one notch per entry,
+    the three coefficients on a new last axis; the same numbers entry by entry)."""
     s = np.sqrt(1 - lam * lam)
     den = 1 + xi * s
-    b = np.array([1 + xi * depth * s, -2 * lam, 1 - xi * depth * s]) / den
-    a = np.array([1.0, -2 * lam / den, (1 - xi * s) / den])
+    b = np.stack([1 + xi * depth * s, -2 * lam, 1 - xi * depth * s], axis=-1) \
+        / np.expand_dims(den, -1)
+    a = np.stack([np.ones_like(s), -2 * lam / den, (1 - xi * s) / den], axis=-1)
     return b, a
 
 
