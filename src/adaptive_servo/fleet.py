@@ -221,7 +221,8 @@ def notches_from_lambda(lam, depth_db=paper.NOTCH_DEPTH_DB, xi=paper.NOTCH_XI, T
     # then runs on the whole array
     bad = np.nonzero(~((lam > -1) & (lam < 1)))[0]
     notch.from_lambda(float(lam[bad[0] if bad.size else 0]), Ts, depth_db, xi)
-    return notch._coefficients_61(lam, notch._depth_factor(depth_db), float(xi))
+    b, a = notch._coefficients_61(lam, notch._depth_factor(depth_db), float(xi))
+    return np.column_stack(b), np.column_stack([np.ones_like(lam), *a])
 
 
 # --- a drawn fleet and the notch strategies evaluated on it ------------------------------

@@ -69,18 +69,17 @@ def from_lambda(lam, Ts, depth_db, xi):
     """
     lam = in_range("lam", lam, -1.0, 1.0, low_open=True, high_open=True)
     positive("Ts", Ts)
-    return _coefficients_61(lam, _depth_factor(depth_db), positive("xi", xi))
+    (b0, b1, b2), (a1, a2) = _coefficients_61(lam, _depth_factor(depth_db), positive("xi", xi))
+    return np.array([b0, b1, b2]), np.array([1.0, a1, a2])
 
 
 def _coefficients_61(lam, depth, xi):
-    """(b, a) of (61) for checked lambda*: a float, or an array (one notch per entry,
-    the three coefficients on a new last axis; the same numbers entry by entry)."""
+    """((alpha0, alpha1, alpha2), (beta1, beta2)) of (61) for checked lambda*, a float
+    or an array (then each coefficient an array of the same shape)."""
     s = np.sqrt(1 - lam * lam)
     den = 1 + xi * s
-    b = np.stack([1 + xi * depth * s, -2 * lam, 1 - xi * depth * s], axis=-1) \
-        / np.expand_dims(den, -1)
-    a = np.stack([np.ones_like(s), -2 * lam / den, (1 - xi * s) / den], axis=-1)
-    return b, a
+    return ((1 + xi * depth * s) / den, -2 * lam / den, (1 - xi * depth * s) / den), \
+        (-2 * lam / den, (1 - xi * s) / den)
 
 
 def xi_from_coefficients(lam, beta2):
