@@ -19,6 +19,15 @@ STABLE = {
     "adaptive_servo.Loop": ["plant", "controller", "notches"],
     "adaptive_servo.experiment.estimate": ["loop", "tones_hz", "bpf", "n", "seed",
                                            "amplitude", "noise", "mu", "settle"],
+    # the fixed-point model the C firmware and the CMSIS-DSP comparison are held to
+    "adaptive_servo.fixed_point.quantize": ["value", "fmt"],
+    "adaptive_servo.fixed_point.section": ["b", "a", "data", "post_shift"],
+    "adaptive_servo.fixed_point.biquad": ["x", "sec", "rounding", "overflow"],
+    "adaptive_servo.fixed_point.lms": ["x", "mu", "data", "lam_bits", "lam0", "rounding"],
+    "adaptive_servo.fixed_point.estimate_lambda": ["pes", "bpf", "mu", "arithmetic",
+                                                   "settle", "lam0"],
+    "adaptive_servo.fixed_point.notch_section": ["lam", "depth_db", "xi", "data",
+                                                 "lam_bits", "post_shift"],
 }
 
 
@@ -36,3 +45,5 @@ def test_short_module_names_are_the_layered_modules():
     assert importlib.import_module("adaptive_servo.hdd") is hdd is adaptive_servo.hdd
     from adaptive_servo.hdd import open_loop             # the form a reader types
     assert open_loop is hdd.open_loop
+    from adaptive_servo.paper1 import fixed_point
+    assert importlib.import_module("adaptive_servo.fixed_point") is fixed_point
