@@ -139,14 +139,14 @@ Q31 = QFormat(32, 31)
 
 @dataclass(frozen=True)
 class StepSize:
-    """mu = mantissa 2^-shift exactly (0 < mantissa < 2^15, -30 <= shift <= 60)."""
+    """mu = mantissa 2^-shift exactly (0 < mantissa < 2^15, -32 <= shift <= 96)."""
 
     mantissa: int
     shift: int
 
     def __post_init__(self):
         count("mantissa", self.mantissa, 1, high=(1 << 15) - 1)
-        count("shift", self.shift, -30, high=60)
+        count("shift", self.shift, -32, high=96)
 
     @property
     def value(self):
