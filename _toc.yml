@@ -35,6 +35,7 @@ parts:
       - file: book/study_fxlms_map
       - file: book/ieej_drive
       - file: book/your_drive
+      - file: book/fixed_point
       - file: book/beyond_summary
   - caption: "Reference"
     chapters:

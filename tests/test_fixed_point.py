@@ -207,3 +207,40 @@ def test_notch_section_quantises_lambda_then_the_coefficients(data, lam_bits):
 def test_bad_input_names_the_argument(call, fragment):
     with pytest.raises(ValueError, match=fragment):
         call()
+
+
+def test_quantized_notch_is_the_sections_filter():
+    for lam in (-0.937, -0.461):
+        sec = fp.notch_section(lam, depth_db=-20.0, xi=0.3, lam_bits=16)
+        b, a = fp.quantized_notch(lam, 44.1e-6, depth_db=-20.0, xi=0.3, lam_bits=16,
+                                  coeff_bits=16)
+        qb, qa = sec.ba
+        assert b.tolist() == qb.tolist() and a.tolist() == qa.tolist()
+        exact = fp.quantized_notch(lam, 44.1e-6, depth_db=-20.0, xi=0.3)
+        assert np.array_equal(exact[0], notch.from_lambda(lam, 44.1e-6, -20.0, 0.3)[0])
+
+
+def test_centre_hz_finds_the_design_frequency():
+    for f in (7000.0, 10050.0):
+        b, a = notch.design(f, 44.1e-6, -20.0, 0.3)
+        assert abs(fp.centre_hz(b, a, 44.1e-6, near_hz=f + 300.0) - f) < 1e-3
+
+
+def test_peak_gain_is_the_l1_norm():
+    assert abs(fp.peak_gain([1.0], [1.0, -0.5]) - 2.0) < 1e-12
+    assert abs(fp.peak_gain([1.0], [1.0, 0.5]) - 2.0) < 1e-12
+
+
+@pytest.mark.parametrize("rounding", ROUNDINGS)
+def test_zero_input_tail_is_the_peak_of_the_reference_tail(rounding):
+    for a1 in (0.9, -0.95):
+        sec = fp.section([1.0, 0.0, 0.0], [1.0, -a1, 0.0])
+        x = np.array([300, -7, 41], dtype=np.int64)
+        y = ref.biquad(list(x) + [0] * 40, sec.coeffs, 16, sec.post_shift, rounding,
+                       "saturate")
+        assert fp.zero_input_tail(x, sec, rounding=rounding, tail=40) == \
+            max(abs(v) for v in y[-20:])
+    # a pole at 0.9 holds a dead band when rounding, dies out when truncating
+    sec = fp.section([1.0, 0.0, 0.0], [1.0, -0.9, 0.0])
+    x = np.array([300], dtype=np.int64)
+    assert (fp.zero_input_tail(x, sec, rounding=rounding) > 0) == (rounding == "round")

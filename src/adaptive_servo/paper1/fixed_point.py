@@ -85,9 +85,6 @@ Notch (61) (:func:`notch_section`)
     :func:`section` of b = (alpha0, alpha1, alpha2), a = (1, beta1, beta2), so the
     section holds a1 = -beta1, a2 = -beta2: each coefficient is quantised once.
     (float32: lambda is rounded to float32, (61) still in float64, the section float32.)
-
-Results
-    :func:`lms` returns lambda as float64, exact: the integer is ``L = lam * 2**F``.
     Nothing keeps state between calls; every recursion starts from a zero state.
 """
 
@@ -95,14 +92,18 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..base.checks import count, finite_array, in_range, instance
+from scipy import optimize, signal
+
+from ..base.checks import count, finite_array, in_range, instance, positive
+from ..core.lti import filter_response
 from ..kernels import fixed_point as _k
 from . import notch
 
 __all__ = [
     "QFormat", "Q15", "Q31", "DATA_FORMATS", "ROUNDINGS", "StepSize", "PAPER_STEPS",
     "quantize", "dequantize", "Section", "section", "biquad", "lms", "Arithmetic",
-    "FixedRun", "estimate_lambda", "notch_section"
+    "FixedRun", "estimate_lambda", "notch_section", "quantized_notch", "centre_hz",
+    "zero_input_tail", "peak_gain"
 ]
 
 DATA_FORMATS = ("q15", "q31", "float32")
@@ -220,6 +221,19 @@ def _fits(values, fmt):
     return bool(np.all(np.floor(v + 0.5) <= fmt.limits[1]))
 
 
+def _coefficient_format(c, word, post_shift=None):
+    """Q(word-1-post_shift) for coefficients c; post_shift None: the smallest that fits."""
+    if post_shift is None:
+        post_shift = next((p for p in range(4) if _fits(c, QFormat(word, word - 1 - p))), 3)
+    return QFormat(word, word - 1 - count("post_shift", post_shift, 0, high=3))
+
+
+def _rounded_lam(lam, lam_bits):
+    """lambda rounded to a lam_bits-bit word (8..32), as a float."""
+    fmt = QFormat(count("lam_bits", lam_bits, 8, high=32), lam_bits - 1)
+    return float(dequantize(quantize(lam, fmt), fmt))
+
+
 def section(b, a, *, data="q15", post_shift=None):
     """Quantise scipy's ``(b, a)`` of one second-order section (a[0] = 1) for ``data``.
 
@@ -235,11 +249,8 @@ def section(b, a, *, data="q15", post_shift=None):
     if data == "float32":
         return Section(data, tuple(np.float32(c).tolist()), 0)
     word = 16 if data == "q15" else 32
-    if post_shift is None:
-        post_shift = next((p for p in range(4) if _fits(c, QFormat(word, word - 1 - p))), 3)
-    post_shift = count("post_shift", post_shift, 0, high=3)
-    q = quantize(c, QFormat(word, word - 1 - post_shift))
-    return Section(data, tuple(int(v) for v in q), post_shift)
+    fmt = _coefficient_format(c, word, post_shift)
+    return Section(data, tuple(int(v) for v in quantize(c, fmt)), word - 1 - fmt.frac)
 
 
 def _words(name, x, data):
@@ -295,22 +306,19 @@ def lms(x, mu, *, data="q15", lam_bits=16, lam0=0.0, rounding="round", outputs=F
     _choice("rounding", rounding, ROUNDINGS)
     x = _words("x", x, data)
     lam0 = in_range("lam0", lam0, -1.0, high=1.0)
-    n = x.size
+    out = np.empty(x.size, np.float32 if data == "float32" else np.int64)
+    ys = np.empty_like(out)
     if data == "float32":
-        out, ys = np.empty(n, np.float32), np.empty(n, np.float32)
         _k.lms_f32(x, np.float32(mu.value / 2), np.float32(lam0), out, ys)
     else:
         lam_bits = count("lam_bits", lam_bits, 8, high=32)
         frac = lam_bits - 1
         shift = mu.shift + 1 - frac
         if not -62 <= shift <= 62:
-            raise ValueError(f"mu.shift + 1 - (lam_bits - 1) must lie in [-62, 62], got "
-                             f"{shift} (mu = {mu}, lam_bits = {lam_bits})")
-        out, ys = np.empty(n, np.int64), np.empty(n, np.int64)
-        L0 = int(quantize(lam0, QFormat(lam_bits, frac)))
-        _k.lms_int(x, mu.mantissa, shift, frac, lam_bits,
-                   16 if data == "q15" else 32, L0, rounding == "round",
-                   rounding == "round", out, ys)
+            raise ValueError(f"mu.shift + 2 - lam_bits must lie in [-62, 62], got {shift}")
+        L0, rnd = int(quantize(lam0, QFormat(lam_bits, frac))), rounding == "round"
+        _k.lms_int(x, mu.mantissa, shift, frac, lam_bits, 16 if data == "q15" else 32,
+                   L0, rnd, rnd, out, ys)
         out = out * 2.0 ** -frac
     out = out.astype(float)
     return (out, ys) if outputs else out
@@ -339,9 +347,8 @@ class Arithmetic:
     @property
     def shift(self):
         """The PES scaling actually used (input_shift, or its default)."""
-        if self.input_shift is not None:
-            return self.input_shift
-        return 16 if self.data == "q31" else 0
+        default = 16 if self.data == "q31" else 0
+        return default if self.input_shift is None else self.input_shift
 
 
 @dataclass(frozen=True)
@@ -390,11 +397,53 @@ def notch_section(lam, *, depth_db, xi, data="q15", lam_bits=16, post_shift=None
     """
     _choice("data", data, DATA_FORMATS)
     lam = in_range("lam", lam, -1.0, high=1.0, low_open=True, high_open=True)
-    if data != "float32":
-        lam_bits = count("lam_bits", lam_bits, 8, high=32)
-        lam = float(dequantize(quantize(lam, QFormat(lam_bits, lam_bits - 1)),
-                               QFormat(lam_bits, lam_bits - 1)))
-    else:
-        lam = float(np.float32(lam))
+    lam = float(np.float32(lam)) if data == "float32" else _rounded_lam(lam, lam_bits)
     (b0, b1, b2), (a1, a2) = notch.coefficients_61(lam, notch.depth_factor(depth_db), xi)
     return section([b0, b1, b2], [1.0, a1, a2], data=data, post_shift=post_shift)
+
+
+def quantized_notch(lam, Ts, *, depth_db, xi, lam_bits=None, coeff_bits=None):
+    """(b, a) of the notch (61) for the loop, float64, with lambda rounded to a
+    ``lam_bits`` word and each coefficient to a ``coeff_bits`` word (8..32, post_shift
+    the smallest that holds them, as :func:`section`); None leaves either exact."""
+    lam = in_range("lam", lam, -1.0, high=1.0, low_open=True, high_open=True)
+    positive("Ts", Ts)
+    if lam_bits is not None:
+        lam = _rounded_lam(lam, lam_bits)
+    b, a = notch.from_lambda(lam, Ts, depth_db, xi)
+    if coeff_bits is None:
+        return b, a
+    c = np.concatenate([b, -a[1:]])
+    fmt = _coefficient_format(c, count("coeff_bits", coeff_bits, 8, high=32))
+    q = dequantize(quantize(c, fmt), fmt)
+    return q[:3], np.array([1.0, -q[3], -q[4]])
+
+
+def centre_hz(b, a, Ts, *, near_hz, span_hz=1000.0):
+    """Frequency of the smallest gain of the filter (b, a) within near_hz +- span_hz
+    (bounded scalar minimisation, to 1e-6 Hz): where a quantised notch sits."""
+    positive("Ts", Ts)
+    lo = max(positive("near_hz", near_hz) - positive("span_hz", span_hz), 1e-3)
+    hi = min(near_hz + span_hz, 0.5 / Ts - 1e-3)
+    res = optimize.minimize_scalar(lambda f: abs(filter_response(b, a, f, Ts=Ts)),
+                                   bounds=(lo, hi), method="bounded",
+                                   options={"xatol": 1e-6})
+    return float(res.x)
+
+
+def zero_input_tail(x, sec, *, rounding="truncate", tail=2000):
+    """Peak abs(output) [LSB] over the second half of ``tail`` zero input samples after
+    ``x``: a zero-input limit cycle's amplitude (0 when the section's output dies out)."""
+    tail, x = count("tail", tail, 2), np.asarray(x)
+    y = biquad(np.concatenate([x, np.zeros(tail, dtype=x.dtype)]), sec, rounding=rounding)
+    return float(np.max(np.abs(y[-(tail // 2):])))
+
+
+def peak_gain(b, a, *, n=4096):
+    """sum abs(h_k) over the first ``n`` samples of the impulse response of (b, a): the
+    largest output peak per unit input peak, so an input below full scale / peak_gain
+    cannot overflow the output."""
+    n = count("n", n, 1)
+    imp = np.eye(1, n)[0]
+    return float(np.sum(np.abs(signal.lfilter(finite_array("b", b, ndim=1),
+                                              finite_array("a", a, ndim=1), imp))))
