@@ -203,6 +203,16 @@ def test_notch_section_quantises_lambda_then_the_coefficients(data, lam_bits):
      "must lie in \\[-62, 62\\]"),
     (lambda: fp.Arithmetic(lms_rounding="up"), "lms_rounding must be one of"),
     (lambda: fp.notch_section(1.0, depth_db=-20, xi=0.3), "lam must lie in"),
+    (lambda: fp.dequantize([1.5], fp.Q15), "q must hold integer words"),
+    (lambda: fp.centre_hz([1, 0, 1], [1, 0, 0], 44.1e-6, near_hz=12000.0),
+     "near_hz must lie in"),
+    (lambda: fp.quantized_notch(-0.5, 44.1e-6, depth_db=-20, xi=0.3, coeff_bits=4),
+     "coeff_bits must be an integer in"),
+    (lambda: fp.zero_input_tail(np.array([1]), fp.section([1, 0, 0], [1, 0, 0]),
+                                tail=1), "tail must be an integer"),
+    (lambda: fp.peak_gain([1.0], [1.0, 0.5], n=0), "n must be an integer"),
+    (lambda: fp.estimate_lambda([1.0] * 10, ([1, 0, -1], [1, 0, 0]),
+                                fp.PAPER_STEPS[0], settle=20), "settle must be"),
 ])
 def test_bad_input_names_the_argument(call, fragment):
     with pytest.raises(ValueError, match=fragment):

@@ -94,7 +94,7 @@ import numpy as np
 
 from scipy import optimize, signal
 
-from ..base.checks import count, finite_array, in_range, instance, positive
+from ..base.checks import below_nyquist, count, finite_array, in_range, instance, positive
 from ..core.lti import filter_response
 from ..kernels import fixed_point as _k
 from . import notch
@@ -177,7 +177,10 @@ def quantize(value, fmt):
 def dequantize(q, fmt):
     """The value of integer words ``q`` in ``fmt`` (exact in float64)."""
     instance("fmt", fmt, QFormat)
-    return np.asarray(q, dtype=np.int64) * fmt.lsb
+    q = np.asarray(q)
+    if q.dtype.kind not in "iu":
+        raise ValueError(f"q must hold integer words, got dtype {q.dtype}")
+    return q.astype(np.int64) * fmt.lsb
 
 
 @dataclass(frozen=True)
@@ -192,10 +195,8 @@ class Section:
     @property
     def fmt(self):
         """The coefficients' QFormat (None for float32)."""
-        if self.data == "float32":
-            return None
-        word = 16 if self.data == "q15" else 32
-        return QFormat(word, word - 1 - self.post_shift)
+        word = {"q15": 16, "q31": 32}.get(self.data)
+        return None if word is None else QFormat(word, word - 1 - self.post_shift)
 
     @property
     def cmsis(self):
@@ -422,8 +423,8 @@ def quantized_notch(lam, Ts, *, depth_db, xi, lam_bits=None, coeff_bits=None):
 def centre_hz(b, a, Ts, *, near_hz, span_hz=1000.0):
     """Frequency of the smallest gain of the filter (b, a) within near_hz +- span_hz
     (bounded scalar minimisation, to 1e-6 Hz): where a quantised notch sits."""
-    positive("Ts", Ts)
-    lo = max(positive("near_hz", near_hz) - positive("span_hz", span_hz), 1e-3)
+    near_hz = below_nyquist("near_hz", near_hz, positive("Ts", Ts))
+    lo = max(near_hz - positive("span_hz", span_hz), 1e-3)
     hi = min(near_hz + span_hz, 0.5 / Ts - 1e-3)
     res = optimize.minimize_scalar(lambda f: abs(filter_response(b, a, f, Ts=Ts)),
                                    bounds=(lo, hi), method="bounded",
