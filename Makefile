@@ -26,7 +26,7 @@ export MPLCONFIGDIR := $(CURDIR)/$(VENV)/matplotlib
 AUDIT := PYTHONPATH=$(CURDIR)/tests/audit$(if $(PYTHONPATH),:$(PYTHONPATH)) \
   ADAPTIVE_SERVO_ROOT=$(CURDIR)
 
-.PHONY: book test unit nbval strip clean venv bench check-html bench-scale pdf
+.PHONY: book test unit nbval strip clean venv bench check-html bench-scale pdf firmware
 
 venv: $(STAMP)
 
@@ -57,6 +57,13 @@ KERNEL ?= --nbval-kernel-name adaptive-servo-warm
 test: $(STAMP)
 	$(AUDIT) $(BIN)/python -m pytest -n $(WORKERS) --dist loadscope --no-loadscope-reorder \
 	  --nbval-lax $(KERNEL) tests/ $(NOTEBOOKS)
+
+# The firmware checks that need the optional [firmware] extra: the fixed-point biquads
+# against ARM's CMSIS-DSP bit for bit (tests/test_cmsis_oracle.py skips without it, so
+# `make test` stays free of its three-minute source build).
+firmware: $(STAMP)
+	$(BIN)/python -m pip install --quiet -e '.[book,firmware]'
+	$(AUDIT) $(BIN)/python -m pytest tests/test_cmsis_oracle.py
 
 unit: $(STAMP)
 	$(BIN)/python -m pytest tests/
