@@ -60,10 +60,12 @@ test: $(STAMP)
 
 # The firmware checks that need the optional [firmware] extra: the fixed-point biquads
 # against ARM's CMSIS-DSP bit for bit (tests/test_cmsis_oracle.py skips without it, so
-# `make test` stays free of its three-minute source build).
+# `make test` stays free of its three-minute source build), and the C firmware
+# (tests/test_firmware_c.py, also part of `make test`) against the same model.
 firmware: $(STAMP)
 	$(BIN)/python -m pip install --quiet -e '.[book,firmware]'
-	$(AUDIT) $(BIN)/python -m pytest tests/test_cmsis_oracle.py
+	$(AUDIT) ADAPTIVE_SERVO_REQUIRE_CMSIS=1 $(BIN)/python -m pytest -rs \
+	  tests/test_cmsis_oracle.py tests/test_firmware_c.py
 
 unit: $(STAMP)
 	$(BIN)/python -m pytest tests/

@@ -14,8 +14,12 @@ the one a Cortex-M3/M4/M7 runs (its DSP-extension path computes the same words:
 16x16 products summed in 64 bits, an arithmetic shift, ``__SSAT``).  The Helium (MVE)
 build of the q15 filter rounds its shift (``sqrshrl_sat48``) instead of truncating;
 that is the model's ``rounding="round"``, whose difference from the truncating build
-is shown and bounded by the last test here.  Without cmsisdsp the module is skipped.
+is shown and bounded by the last test here.  Without cmsisdsp the module is skipped,
+except under ``make firmware`` (ADAPTIVE_SERVO_REQUIRE_CMSIS=1), where a missing
+cmsisdsp is an error, so CI cannot pass by skipping it.
 """
+
+import os
 
 import numpy as np
 import pytest
@@ -23,9 +27,12 @@ from scipy import signal
 
 from adaptive_servo import estimator, experiment, fixed_point as fx, paper
 
-dsp = pytest.importorskip(
-    "cmsisdsp", reason="CMSIS-DSP oracle needs the optional [firmware] extra "
-    "(`make firmware` installs it: pip builds it from source, about 3 minutes)")
+if os.environ.get("ADAPTIVE_SERVO_REQUIRE_CMSIS"):      # `make firmware`: never skip
+    import cmsisdsp as dsp
+else:
+    dsp = pytest.importorskip(
+        "cmsisdsp", reason="CMSIS-DSP oracle needs the optional [firmware] extra "
+        "(`make firmware` installs it: pip builds it from source, about 3 minutes)")
 
 TS = paper.TS
 NOTCH_HZ = (7000.0, 7400.0, 8000.0, 9000.0, 10000.0, 10050.0)
