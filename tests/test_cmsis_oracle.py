@@ -11,10 +11,14 @@ drive the output into saturation (q15) or wrap-around (q31).
 
 What is compared is the generic C build of CMSIS-DSP, the one pip compiles on x86 and
 the one a Cortex-M3/M4/M7 runs (its DSP-extension path computes the same words:
-16x16 products summed in 64 bits, an arithmetic shift, ``__SSAT``).  The Helium (MVE)
-build of the q15 filter rounds its shift (``sqrshrl_sat48``) instead of truncating;
-that is the model's ``rounding="round"``, whose difference from the truncating build
-is shown and bounded by the last test here.  Without cmsisdsp the module is skipped,
+16x16 products summed in 64 bits, an arithmetic shift, ``__SSAT``).  Its Helium (MVE)
+q15 path (not compiled here) shifts the sum left with 48-bit saturation
+(``sqrshrl_sat48`` by a negative amount) and keeps the high word: the same floor and
+the same saturation.  Its Helium q31 path sums with ``vrmlaldavh``, which rounds away
+the low 8 bits of the 2.62 sum before the truncating shift, and can differ from the C
+build in the last bit.  The model's ``rounding="round"`` (nearest at the final
+shift) is neither; its difference from the truncating build is shown and bounded by
+the last test here.  Without cmsisdsp the module is skipped,
 except under ``make firmware`` (ADAPTIVE_SERVO_REQUIRE_CMSIS=1), where a missing
 cmsisdsp is an error, so CI cannot pass by skipping it.
 """
