@@ -6,7 +6,8 @@ runs its one-sample functions over whole records; ctypes calls it.  On the paper
 scenario (the PES of both estimation experiments, noise as in the book) the C chain
 band-pass (12) -> (13) -> (31) gives the words of
 :func:`adaptive_servo.fixed_point.estimate_lambda` at every sample, for the three
-step sizes, lambda in 16, 24 and 32 bits and both roundings; the notch (61) redesigned
+step sizes, lambda in 16, 24 and 32 bits, both roundings, and the PES at one count
+per LSB or shifted 8 bits up; the notch (61) redesigned
 in integers gives :func:`~adaptive_servo.fixed_point.notch_section`'s words for every
 16-bit lambda of 7-10.5 kHz, and filters as :func:`~adaptive_servo.fixed_point.biquad`
 does.  A second build with the undefined-behaviour sanitizer runs the same scenario.
@@ -92,18 +93,25 @@ def c_estimator(lib, words, bpf_sec, rounding_bpf, settle, mu, lam_bits, roundin
 MODES = {"mode1": experiment.MODE1, "mode2": experiment.MODE2}
 
 
+@pytest.mark.parametrize("input_shift", [0, 8])
 @pytest.mark.parametrize("lam_bits", [16, 24, 32])
 @pytest.mark.parametrize("step", range(3))
 @pytest.mark.parametrize("mode", ["mode1", "mode2"])
-def test_estimator_chain_bit_exact(lib, scenario, mode, step, lam_bits):
+def test_estimator_chain_bit_exact(lib, scenario, mode, step, lam_bits, input_shift):
+    """input_shift 0: one PES count per LSB; 8: the PES shifted 8 bits up, the
+    fixed-point chapter's recommendation (the step size rescaled exactly to words)."""
     mu, settle = fx.PAPER_STEPS[step], 2000
+    mu_words = fx.StepSize(mu.mantissa, mu.shift + 2 * input_shift)
     for lms_rnd, bpf_rnd in (("round", "truncate"), ("truncate", "round")):
-        ar = fx.Arithmetic(lam_bits=lam_bits, lms_rounding=lms_rnd, biquad_rounding=bpf_rnd)
+        ar = fx.Arithmetic(lam_bits=lam_bits, lms_rounding=lms_rnd,
+                           biquad_rounding=bpf_rnd, input_shift=input_shift)
         run = fx.estimate_lambda(scenario[mode], MODES[mode].bpf, mu, arithmetic=ar,
                                  settle=settle)
-        _, ys = fx.lms(run.x, mu, lam_bits=lam_bits, rounding=lms_rnd, outputs=True)
+        _, ys = fx.lms(run.x, mu_words, lam_bits=lam_bits, rounding=lms_rnd,
+                       outputs=True)
         sec = fx.section(*MODES[mode].bpf)
-        Lc, yc = c_estimator(lib, run.words, sec, bpf_rnd, settle, mu, lam_bits, lms_rnd)
+        Lc, yc = c_estimator(lib, run.words, sec, bpf_rnd, settle, mu_words, lam_bits,
+                             lms_rnd)
         L_model = run.lam * 2.0 ** (lam_bits - 1)
         assert np.array_equal(L_model, np.round(L_model))      # exact words
         np.testing.assert_array_equal(Lc, L_model.astype(np.int64), err_msg=lms_rnd)
