@@ -82,15 +82,17 @@ def scenario():
     pes1 = experiment.simulate(experiment.MODE1, n=8000, seed=0).pes
     pes2 = experiment.simulate(experiment.MODE2, n=8000, seed=1).pes
     tones = estimator.excitation(paper.TONES_MODE1_HZ, TS, 8000)
-    return {"pes_mode1": pes1, "pes_mode2": pes2, "tones63": tones / np.abs(tones).max()}
+    return {"pes_mode1": pes1, "pes_mode2": pes2, "pes8_mode1": pes1,
+            "tones63": tones / np.abs(tones).max()}
 
 
 def words_of(name, values, data):
     """Input words: PES counts as the model's chain makes them (q15: one count per LSB,
-    q31: 2^16 LSB per count), the tones at 0.9 of full scale."""
+    q31: 2^16 LSB per count; "pes8": 2^8 more, the fixed-point chapter's recommended
+    q15 scaling), the tones at 0.9 of full scale."""
     fmt = fx.Q15 if data == "q15" else fx.Q31
     if name.startswith("pes"):
-        shift = fx.Arithmetic(data=data).shift
+        shift = fx.Arithmetic(data=data).shift + (8 if name.startswith("pes8") else 0)
         return fx.quantize(values * 2.0 ** (shift - fmt.frac), fmt)
     return fx.quantize(0.9 * values, fmt)
 
