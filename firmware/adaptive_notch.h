@@ -5,9 +5,11 @@
  *
  * Notation.  A "Qf word" w holds the value w * 2^-f.  Data (PES, band-passed PES,
  * notch input and output) are int16 words; the PES is in DSP counts (the book's Q15
- * scaling: 2^15 counts per unit of position), so "Q0 counts" and "Q15" are the same
- * bits read with a different unit.  Sums of products are int64 (a 16-bit DSP's
- * 40-bit accumulator holds every sum below, see the bounds at each function).
+ * scaling: 2^15 counts per unit of position), one count per LSB or shifted up by
+ * input_shift bits (the fixed-point chapter recommends 8; then the step size's
+ * shift grows by 2 input_shift, see an_lms).  Sums of products are int64; the bound
+ * of each is given where it is formed: the biquad's (< 2^33) fits a 16-bit DSP's
+ * 40-bit accumulator, and so do the LMS's for a lambda of up to 24 bits.
  *
  * Chain, per PES sample p_k (int16):
  *   x_k   = BPF(p_k)                         band-pass (12), an_biquad_q15
@@ -35,9 +37,10 @@ extern "C" {
  * y0 = sat16( R( b0 x0 + b1 x1 + b2 x2 + a1 y1 + a2 y2 ) ),  R(v) = v 2^-shift
  * rounded down (rnd = 0, CMSIS-DSP's arm_biquad_cascade_df1_q15) or to nearest, ties
  * up (rnd = 1: add 2^(shift-1) first).  Signs as CMSIS-DSP: a1, a2 here are minus the
- * a[1], a[2] of scipy's (b, a).  The coefficients are Q(shift) words: shift = 14 holds
- * values in [-2, 2) (CMSIS postShift = 15 - shift = 1), which every notch (61) and
- * band-pass (12) of the book needs (a1 reaches 1.7). */
+ * a[1], a[2] of scipy's (b, a).  The coefficients are Q(shift) words, shift = 15 -
+ * post_shift (CMSIS's postShift; fixed_point.section picks the smallest that holds
+ * the five): shift = 14 holds [-2, 2), enough for every notch (61) and band-pass
+ * (12) of the book (a1 reaches 1.7). */
 typedef struct {
     int16_t b0, b1, b2;   /* numerator, Q(shift) words                                */
     int16_t a1, a2;       /* -a[1], -a[2] of (b, a), Q(shift) words                   */
@@ -59,7 +62,8 @@ int16_t an_biquad_q15_step(an_biquad_q15 *f, int16_t x0);
  * and frac <= lam_bits - 1 so that lambda in [-1, 1) fits).
  * mu/2 = m 2^-s' is given as the integer m (0 < m < 2^15) and s = s' - frac, the
  * shift that takes m y x1 (Q0 x Q0) to lambda's Q(frac) words (s < 0: shift left);
- * the paper's mu = 100 2^-23 is m = 100, s' = 24.
+ * the paper's mu = 100 2^-23 is m = 100, s' = 24 (with the PES shifted up by
+ * input_shift bits, s' = 24 + 2 input_shift: the same mu for the counts).
  * Per sample (k >= 2; the first two samples only fill the history):
  *   y = sat16( x0 + x2 + R_y(-L x1 2^-(frac-1)) )          (13), int16
  *   L = sat_lam( L + clip( R_u(m y x1 2^-s), +-2^lam_bits ) )  (31)
