@@ -128,7 +128,7 @@ def notch_words(lib, L, frac, post_shift=-1):
 
 
 def test_notch_redesign_bit_exact_for_every_16_bit_lambda(lib):
-    """Every lambda word of a 16-bit estimator between 7 and 10.5 kHz (18,000 words)."""
+    """Every lambda word of a 16-bit estimator between 7 and 10.5 kHz (20,076 words)."""
     lo, hi = (int(np.ceil(estimator.lambda_of(f, paper.TS) * 2**15)) for f in (10500, 7000))
     L = np.arange(lo, hi + 1)
     assert L.size > 15000
