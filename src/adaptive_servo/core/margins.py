@@ -23,7 +23,8 @@ __all__ = ["GRID_POINTS", "Margins", "margins", "crossover_hz", "phase_margin_de
            "closed_loop_stable", "grid_margins"]
 
 GRID_POINTS = 4000
-"""Log-spaced points from ``f_min_hz`` to Nyquist on which crossings are bracketed; each
+"""Log-spaced points from ``f_min_hz`` to Nyquist on which crossings are bracketed (with
+201 more around each pole or zero whose resonance is narrower than 10 cells); each
 bracket is then refined to 1e-9 Hz by Brent's method on the exact response."""
 
 
@@ -50,7 +51,25 @@ class Margins:
 def _grid(L, f_min_hz):
     Ts = system("loop", L)
     f_lo = below_nyquist("f_min_hz", f_min_hz, Ts)
-    f = np.geomspace(f_lo, 0.5 / Ts * (1 - 1e-6), GRID_POINTS)
+    f_hi = 0.5 / Ts * (1 - 1e-6)
+    f = np.geomspace(f_lo, f_hi, GRID_POINTS)
+    # a pole or zero r near the unit circle is a resonance (antiresonance) of half-width
+    # (1 - abs(r)) / (2 pi Ts) Hz; within a few cells of the log grid it can hold two
+    # crossings the grid does not see (tests/test_oracles_margins.py: a mode of damping
+    # 0.001 at 10 kHz, 1 dB above 0 dB, lost both).  A root whose half-width is below
+    # 10 cells gets 201 points over +-10 half-widths (spacing a tenth of it, finer than
+    # the cell), so a 0 dB excursion of more than about 0.05 dB is bracketed.
+    sys = control.ss(L)
+    roots = np.concatenate([sys.poles(), sys.zeros()])
+    roots = roots[(np.imag(roots) > 0) & np.isfinite(roots)]
+    f_r = np.angle(roots) / (2 * np.pi * Ts)
+    half = np.abs(1 - np.abs(roots)) / (2 * np.pi * Ts)
+    cell = f_r * (np.exp(np.log(f_hi / f_lo) / (GRID_POINTS - 1)) - 1)
+    narrow = half < 10 * cell
+    if narrow.any():
+        extra = f_r[narrow, None] + np.maximum(half[narrow], 1e-6 * f_r[narrow])[:, None] \
+            * np.linspace(-10, 10, 201)
+        f = np.unique(np.concatenate([f, extra[(extra > f_lo) & (extra < f_hi)]]))
     return Ts, f, response_hz(L, f)
 
 
