@@ -12,9 +12,11 @@ population.closed_loop(_radius) and fleet.evaluate.
 
 Tolerances.  Responses: both sides sample the same continuous model; the rounding of
 two routes is amplified by the double integrator at low frequency (1/(w Ts)^2, 1e3 at
-50 Hz) and near the modes by their peaks (1/(2 xi) <= 100): 1e-9 relative.  Radii:
-eigenvalues of 13-15-state closed loops, 1e-9 absolute (LAPACK's backward error eps
-times norms of 1e2 amplified by the eigenvalues' condition, measured below 1e-11).
+50 Hz) and near the modes by their peaks (1/(2 xi) <= 100), a priori 1e-9 relative
+(measured 5e-14).  Radii: eigenvalues of 13-15-state closed loops, 1e-9 absolute
+(LAPACK's backward error eps times norms of 1e2 amplified by the eigenvalues'
+condition; measured 1e-14).  A 1 % error in the delay term Gamma1 moves the responses by
+7e-3.
 Margins read on a grid: the fleet interpolates between two grid points, so its
 crossover lies in the oracle's bracket on the same grid and its phase and gain
 margins between the bracket ends' values.
