@@ -146,6 +146,7 @@ CASES = [
     (correction.open_loop_from_closed, ([1.0, 2.0], [1.0]), {}, ValueError, "must have one shape"),
     (experiment.simulate_drift, (experiment.MODE1, [7400.0] * 3, [10050.0] * 2), {}, ValueError, "must have one shape"),
     (correction.parabolic_peak, ([1.0, 2.0], [0.0, 1.0]), {}, ValueError, "y must have 2 "),
+    (correction.mode_peak, ([7000.0, 7100.0, 7200.0], [1.0, 2.0]), {}, ValueError, "plant_tones must have one value per tone"),
     (correction.parabolic_peak, ([1.0, 2.0, 3.0], [0.0, 1.0]), {}, ValueError, "along its last axis"),
     (tracking.fft_peak_track, (X, TS, 4), {"hop": 10, "f_lo_hz": 100.0, "f_hi_hz": 200.0}, ValueError, "n_fft must be an integer in"),
     (tracking.fft_peak_track, (X, TS, 64), {"hop": 10, "f_lo_hz": 300.0, "f_hi_hz": 200.0}, ValueError, "need 0 <= f_lo_hz < f_hi_hz"),

@@ -68,6 +68,7 @@ def test_a_mode_outside_the_tone_grid_is_flagged():
     loop = modal_loop(5000.0, 0.02)
     bpf = estimator.bandpass(5000.0, 0.6, TS)
     inside = experiment.estimate(loop, np.arange(4700.0, 5301.0, 50.0), bpf)
-    above = experiment.estimate(loop, np.arange(4000.0, 4601.0, 50.0), bpf)
+    with pytest.warns(UserWarning, match="mode is probably above the tone grid"):
+        above = experiment.estimate(loop, np.arange(4000.0, 4601.0, 50.0), bpf)
     assert inside.corrected_interior and abs(inside.corrected_hz / 5000.0 - 1) < 0.005
     assert not above.corrected_interior and above.corrected_hz == 4600.0

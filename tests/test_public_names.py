@@ -19,6 +19,9 @@ STABLE = {
     "adaptive_servo.Loop": ["plant", "controller", "notches"],
     "adaptive_servo.experiment.estimate": ["loop", "tones_hz", "bpf", "n", "seed",
                                            "amplitude", "noise", "mu", "settle"],
+    "adaptive_servo.experiment.estimate_from_pes": ["pes", "tones_hz", "Ts", "controller",
+                                                    "notches", "amplitude", "bpf", "settle"],
+    "adaptive_servo.recipe.design_notches": ["source", "tone_sets"],
 }
 
 

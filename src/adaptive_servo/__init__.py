@@ -10,7 +10,8 @@ from its own layer or below (``tests/test_layers.py`` checks it):
              (``margins``), ``Loop``, batched modal plants (``population``)
 ``paper1``   Kang & Kim: ``actuator`` (model (5), eq. (2)), ``hdd``, ``batched`` (the drive
              for many drives), ``notch``, ``estimator``, ``theorem``,
-             ``experiment``, ``correction``, ``bias``, ``tracking``
+             ``experiment``, ``measured`` (logged records in), ``recipe`` (several
+             modes), ``correction``, ``bias``, ``tracking``
 ``fxlms``    M. S. Kang: paper 2's models, conditions, simulation, Floquet analysis
 ``drives``   published drives as ``Loop`` s (``ieej``)
 ``studies``  fleets, rare-event rates, distributed evaluation (``fleet``, ``rare``,
@@ -30,7 +31,8 @@ from .base import paper
 from .core import lti, margins, population
 from .core.loop import Loop
 from .core.margins import Margins
-from .paper1 import actuator, batched, bias, correction, estimator, experiment, hdd, notch, theorem, tracking
+from .paper1 import (actuator, batched, bias, correction, estimator, experiment, hdd, measured, notch,
+                     recipe, theorem, tracking)
 from . import fxlms
 from .drives import ieej
 from .studies import fleet, rare, scale
@@ -39,7 +41,7 @@ from .bookkit import diagrams, explorer, explorer_figures, plotting, report
 __version__ = "0.1.0"
 
 MODULES = (paper, lti, margins, population, actuator, batched, bias, correction, estimator, experiment, hdd,
-           notch, theorem, tracking, ieej, fleet, rare, scale, diagrams, explorer,
+           measured, notch, recipe, theorem, tracking, ieej, fleet, rare, scale, diagrams, explorer,
            explorer_figures, plotting, report)
 """The modules reachable by their short name, ``adaptive_servo.<name>``."""
 

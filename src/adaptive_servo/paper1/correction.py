@@ -5,7 +5,15 @@ The paper's estimate lambda* = R(1)/R(0) weights the tones by the closed-loop re
 experiment is fitted tone by tone (:func:`tone_responses`), the plant is recovered with
 the drive's own controller (:func:`open_loop_from_closed`) and its peak on the tone grid
 is refined by a parabola (:func:`parabolic_peak`).
+
+What it assumes: the record is the steady state of known tones (a swept-sine tone fit,
+not LMS), the drive's controller and notches are known, and the plant is a rigid body
+times its modes, so dividing the rigid body out leaves the mode's own response.  The
+default rigid body is a double integrator (abs(P) times w^2); :func:`mode_peak` takes any
+other rigid-body response at the tones (``rigid``).
 """
+
+import warnings
 
 import numpy as np
 
@@ -14,9 +22,14 @@ from ..core.loop import Loop
 from ..base.checks import below_nyquist, complex_array, count, finite_array, instance, positive
 
 __all__ = [
-    "tone_responses", "open_loop_from_closed", "parabolic_offset", "parabolic_peak",
-    "corrected_from_pes"
+    "ToneGridWarning", "tone_responses", "open_loop_from_closed", "parabolic_offset",
+    "parabolic_peak", "mode_peak", "corrected_from_pes"
 ]
+
+
+class ToneGridWarning(UserWarning):
+    """The recovered mode peaks on the first or last tone: the mode is probably outside
+    the tone grid, and the estimate is only the grid's edge."""
 
 
 def tone_responses(record, tones_hz, Ts, *, amplitude=1.0):
@@ -107,21 +120,57 @@ def parabolic_peak(grid, y):
     return np.where(interior, refined, grid[top]), interior
 
 
+def mode_peak(tones_hz, plant_tones, *, rigid=None, warn=True):
+    """Peak of the mode's own response over the tone grid: (frequency_hz, interior).
+
+    ``plant_tones`` is the plant's complex response at ``tones_hz`` (recovered or
+    measured); the rigid body is divided out, abs(P / R), with R = ``rigid`` (its complex
+    response at the tones) or, by default, the double integrator R = 1/w^2.  The
+    largest tone and its neighbours are refined by a parabola in log magnitude.  A peak
+    on the grid's edge gives a :class:`ToneGridWarning` (``warn``) saying which way to
+    move the tones, and interior False.
+    """
+    tones = finite_array("tones_hz", tones_hz, ndim=1)
+    P = complex_array("plant_tones", plant_tones, ndim=1)
+    if P.shape != tones.shape:
+        raise ValueError(f"plant_tones must have one value per tone ({tones.size}), got {P.shape}")
+    if rigid is None:
+        mode = np.abs(P) * (2 * np.pi * tones) ** 2
+    else:
+        R = complex_array("rigid", rigid, ndim=1)
+        if R.shape != tones.shape or np.any(R == 0):
+            raise ValueError(f"rigid must hold one non-zero response per tone ({tones.size}), "
+                             f"got shape {R.shape}")
+        mode = np.abs(P / R)
+    if np.any(mode <= 0):
+        raise ValueError("plant_tones must be non-zero at every tone (the record holds no "
+                         "response at some tone)")
+    peak, interior = parabolic_peak(tones, np.log(mode))
+    peak, interior = float(peak), bool(interior)
+    if not interior and warn:
+        up = peak >= tones.max()
+        warnings.warn(f"the mode's response peaks at the {'last' if up else 'first'} tone "
+                      f"({peak:.1f} Hz): the mode is probably {'above' if up else 'below'} the "
+                      f"tone grid [{tones.min():g}, {tones.max():g}] Hz; move the tones "
+                      f"{'up' if up else 'down'} (the estimate is only the grid's edge)",
+                      ToneGridWarning, stacklevel=3)
+    return peak, interior
+
+
 def corrected_from_pes(loop, pes, tones_hz, *, amplitude=1.0, start=0, with_interior=False):
     """Resonance frequency from the PES of a tone experiment, with the loop undone.
 
     The record (starting at sample ``start`` of the excitation) is fitted tone by tone,
     T = -P S; the plant follows with the loop's own controller and notches,
-    P = -T/(1 + C N T); the rigid body is divided out (abs(w^2 P)) and the peak over the
-    tone grid refined by a parabola in log magnitude.  The tone grid must straddle the
-    peak.  Units of ``pes`` are the plant's output units.  With ``with_interior`` the
-    result is (frequency, interior), interior False for a peak on the grid's edge.
+    P = -T/(1 + C N T); the rigid body is divided out (:func:`mode_peak`, abs(w^2 P)) and the peak over the tone grid refined by a parabola in log magnitude.
+    The tone grid must straddle the peak (else a :class:`ToneGridWarning`).  Units of
+    ``pes`` are the plant's output units.  With ``with_interior`` the result is
+    (frequency, interior), interior False for a peak on the grid's edge.
     """
     tones = finite_array("tones_hz", tones_hz, ndim=1)
     Ts = instance("loop", loop, Loop).Ts
     start = count("start", start)
     T = tone_responses(pes, tones, Ts, amplitude=amplitude) * np.exp(-2j * np.pi * tones * Ts * start)
     CN = loop.response(tones, "controller") * loop.response(tones, "notches")
-    mode = np.abs(open_loop_from_closed(T, CN)) * (2 * np.pi * tones) ** 2
-    peak, interior = parabolic_peak(tones, np.log(mode))
-    return (float(peak), bool(interior)) if with_interior else float(peak)
+    peak, interior = mode_peak(tones, open_loop_from_closed(T, CN))
+    return (peak, interior) if with_interior else peak

@@ -22,12 +22,13 @@ from . import batched, estimator, hdd
 from ..base.checks import (below_nyquist, check_modes, count, filter_pair, finite, finite_array, in_range,
                       instance, positive)
 from .correction import corrected_from_pes
+from .measured import DEFAULT_MU_FRACTION, Estimate, analyse, controller_response, estimate_from_pes
 
 __all__ = [
     "PES_COUNTS_PER_UNIT", "Noise", "NO_NOISE", "Scenario", "printed_bpf", "MODE1",
     "MODE2", "Run", "noise_to_pes", "simulate", "closed_loop_pes", "tone_amplitudes",
     "predicted_lambda_star", "simulate_drift", "corrected_estimate_hz",
-    "DEFAULT_MU_FRACTION", "Estimate", "settle_samples", "estimate"
+    "DEFAULT_MU_FRACTION", "Estimate", "settle_samples", "estimate", "estimate_from_pes"
 ]
 
 PES_COUNTS_PER_UNIT = 2.0**15
@@ -264,37 +265,6 @@ def corrected_estimate_hz(run, scenario, amplitude=1.0):
 
 # --- the experiment on any loop -----------------------------------------------------------
 
-DEFAULT_MU_FRACTION = 0.05
-"""Step size :func:`estimate` uses when none is given, as a fraction of Theorem 1's
-1/gamma (38) for the band-passed PES it sees.  For paper 1's loop it converges within
-the first half of 20,000 samples and the time average stays within 6 Hz of lambda*
-(0.25 of 1/gamma biases it by 20-40 Hz, 0.02 has not converged by then)."""
-
-
-@dataclass(frozen=True)
-class Estimate:
-    """Result of :func:`estimate` (frequencies in Hz; signals in the loop's own units).
-
-    ``lms_hz``: the paper's estimate, the time average of lambda over the second half of
-    the LMS run, as a frequency (22); ``lambda_star_hz``: R(1)/R(0) of the band-passed
-    PES (21); ``corrected_hz``: the peak of the plant recovered with the loop's own
-    controller and notches (closed-loop bias removed); ``corrected_interior`` is False
-    when that peak lies on the first or last tone, so the mode may be outside the grid
-    and ``corrected_hz`` is only the grid's edge.
-    """
-
-    lms_hz: float
-    lambda_star_hz: float
-    corrected_hz: float
-    corrected_interior: bool
-    mu: float
-    excitation: np.ndarray
-    pes: np.ndarray
-    filtered: np.ndarray
-    lam: np.ndarray
-    settle: int
-
-
 def _loop(loop):
     if not isinstance(loop, Loop):
         raise ValueError(f"loop must be an adaptive_servo.Loop, got {type(loop).__name__}")
@@ -328,21 +298,19 @@ def estimate(loop, tones_hz, bpf, *, n=20000, seed=0, amplitude=1.0, noise=None,
     amplitude, seed = positive("amplitude", amplitude), count("seed", seed)
     if noise is not None and not isinstance(noise, Noise):
         raise ValueError(f"noise must be None or an experiment.Noise, got {noise!r}")
+    if not loop.is_stable():
+        radius = np.max(np.abs(np.linalg.eigvals(np.asarray(loop.excitation_to_pes().A, float))))
+        raise ValueError(f"loop must be closed-loop stable: the closed loop is unstable "
+                         f"(largest closed-loop pole |z| = {radius:.4g} >= 1), so its PES "
+                         "grows without bound; stabilise it (controller, notches) first")
     Ts = loop.Ts
     settle = settle_samples(loop, n) if settle is None else count("settle", settle, 0, high=n // 2)
-    ext = estimator.excitation(tones_hz, Ts, n, amplitude=amplitude)
+    tones = finite_array("tones_hz", tones_hz, ndim=1)
+    ext = estimator.excitation(tones, Ts, n, amplitude=amplitude)
     d = None
     if noise is not None and (noise.nrro_rms or noise.measurement_rms):
         d = noise_to_pes(noise, n, Ts, rng=np.random.default_rng(seed))
     pes = closed_loop_pes(loop, ext, d)
-    filtered = signal.lfilter(b, a, pes)
-    x = filtered[settle:]
-    mu = DEFAULT_MU_FRACTION * estimator.theorem1_step_limit(x) if mu is None else positive("mu", mu)
-    lam = estimator.lms(x, mu)
-    corrected, interior = corrected_from_pes(loop, pes[settle:], tones_hz, amplitude=amplitude, start=settle,
-                                             with_interior=True)
-    return Estimate(
-        lms_hz=float(estimator.frequency_hz(np.mean(lam[lam.size // 2:]), Ts)),
-        lambda_star_hz=float(estimator.frequency_hz(estimator.lambda_star(x), Ts)),
-        corrected_hz=corrected, corrected_interior=interior, mu=float(mu), excitation=ext,
-        pes=pes, filtered=filtered, lam=lam, settle=settle)
+    CN = controller_response(loop.controller, loop.notches, tones)
+    return analyse(pes, tones, (b, a), Ts=Ts, CN=CN, amplitude=amplitude, settle=settle,
+                   mu=mu)

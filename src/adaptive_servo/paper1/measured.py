@@ -1,0 +1,353 @@
+"""Measured data in: the estimation experiment from a logged PES record, no plant model.
+
+A drive engineer has logged PES records (or a measured frequency response), not a
+state-space model of the actuator.  The loop-corrected estimate needs only the record,
+the known excitation (tones and amplitude) and the drive's own controller and notches:
+the record is fitted tone by tone (a swept-sine fit, not LMS), the plant recovered as
+P = -T/(1 + C N T), the rigid body divided out and the peak picked on the tone grid
+(:mod:`~adaptive_servo.paper1.correction`).  The paper's LMS estimate (31) and lambda* (21)
+run on the band-passed record as in :func:`adaptive_servo.experiment.estimate`.
+
+Record layout (:func:`read_record`, :func:`write_record`)
+    A CSV file with a header row naming two columns, the first ``t_s`` (time [s] since
+    the excitation's first sample) or ``k`` (the sample index since then), the second
+    ``pes`` (position error in the plant's output units, the units the controller
+    reads, e.g. tracks or m); lines starting with ``#`` are comments, and a comment
+    ``# Ts_s = <value>`` gives the sampling period of a ``k`` record.  A ``.npy`` file
+    holds the same as a structured array with the fields ``t_s`` (or ``k``) and ``pes``,
+    or as an (n, 2) float array of ``t_s`` and ``pes``.  Samples are uniform and in
+    order.  The excitation is the zero-phase tones (10) of ``amplitude`` (the plant's
+    input units, e.g. A) starting at k = 0, so PES per unit amplitude is the loop's
+    excitation-to-PES response -P S in (output units) per (input unit).
+"""
+
+import csv
+import pathlib
+import re
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import signal
+
+from ..base.checks import count, filter_pair, finite_array, notch_list, positive
+from ..core import lti
+from . import estimator
+from .correction import mode_peak, open_loop_from_closed, tone_responses
+
+__all__ = [
+    "DEFAULT_MU_FRACTION", "DEFAULT_BPF_R", "CLIP_RUN", "TONE_SNR", "Estimate", "Record",
+    "write_record", "read_record", "check_record", "controller_response", "analyse",
+    "estimate_from_pes", "plant_from_response", "estimate_from_response"
+]
+
+DEFAULT_MU_FRACTION = 0.05
+"""Step size the LMS runs with when none is given, as a fraction of Theorem 1's
+1/gamma (38) for the band-passed PES it sees.  For paper 1's loop it converges within
+the first half of 20,000 samples and the time average stays within 6 Hz of lambda*
+(0.25 of 1/gamma biases it by 20-40 Hz, 0.02 has not converged by then)."""
+
+DEFAULT_BPF_R = 0.6
+"""Pole radius r of the band-pass filter (12) :func:`estimate_from_pes` builds when
+none is given, centred on the middle of the tone band."""
+
+CLIP_RUN = 5
+"""A record is taken as clipped (a saturated D/A monitor or ADC) when it sits at its
+largest (or smallest) value for this many consecutive samples, or holds that value at
+least this often and more than twice as often as the next level in (a signal that is not
+clipped thins out towards its extremes)."""
+
+TONE_SNR = 5.0
+"""A tone is "in the record" when its fitted amplitude exceeds this many standard
+errors of the fit (residual RMS times sqrt(2/n)); an absent tone exceeds 5 with
+probability exp(-12.5), about 4e-6."""
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """Result of :func:`adaptive_servo.experiment.estimate` and :func:`estimate_from_pes`
+    (frequencies in Hz; signals in the loop's own units).
+
+    ``lms_hz``: the paper's estimate, the time average of lambda over the second half of
+    the LMS run, as a frequency (22); ``lambda_star_hz``: R(1)/R(0) of the band-passed
+    PES (21); ``corrected_hz``: the peak of the plant recovered with the loop's own
+    controller and notches (closed-loop bias removed); ``corrected_interior`` is False
+    when that peak lies on the first or last tone (a ToneGridWarning is issued), so the
+    mode may be outside the grid and ``corrected_hz`` is only the grid's edge;
+    ``plant``: the plant's complex response recovered at the tones, P = -T/(1 + C N T).
+    """
+
+    lms_hz: float
+    lambda_star_hz: float
+    corrected_hz: float
+    corrected_interior: bool
+    mu: float
+    excitation: np.ndarray
+    pes: np.ndarray
+    filtered: np.ndarray
+    lam: np.ndarray
+    settle: int
+    plant: np.ndarray = None
+
+
+@dataclass(frozen=True)
+class Record:
+    """A logged PES record: ``pes`` (output units), sampling period ``Ts`` [s] and
+    ``start``, the index of its first sample since the excitation began."""
+
+    pes: np.ndarray
+    Ts: float
+    start: int = 0
+
+
+def write_record(path, pes, *, Ts, start=0, units="plant output units"):
+    """Save a PES record in the documented layout (CSV or ``.npy`` by the suffix):
+    columns ``t_s`` and ``pes``, a comment with ``Ts_s`` and the units in a CSV."""
+    pes = finite_array("pes", pes, ndim=1)
+    Ts, start = positive("Ts", Ts), count("start", start)
+    path = pathlib.Path(path)
+    t = (start + np.arange(pes.size)) * Ts
+    if path.suffix == ".npy":
+        rec = np.empty(pes.size, dtype=[("t_s", float), ("pes", float)])
+        rec["t_s"], rec["pes"] = t, pes
+        np.save(path, rec)
+    elif path.suffix == ".csv":
+        with open(path, "w", newline="") as f:
+            f.write(f"# Ts_s = {float(Ts)!r}\n# pes units: {units}\n")
+            w = csv.writer(f)
+            w.writerow(("t_s", "pes"))
+            w.writerows(zip((repr(float(v)) for v in t), (repr(float(v)) for v in pes)))
+    else:
+        raise ValueError(f"path must end in .csv or .npy, got {str(path)!r}")
+    return path
+
+
+def _columns_from_csv(path):
+    with open(path, newline="") as f:
+        lines = f.read().splitlines()
+    comments = [ln for ln in lines if ln.startswith("#")]
+    rows = [ln for ln in lines if ln.strip() and not ln.startswith("#")]
+    if not rows:
+        raise ValueError(f"path {str(path)!r} holds no header row (t_s or k, pes)")
+    names = [c.strip() for c in next(csv.reader([rows[0]]))]
+    try:
+        data = np.array([[float(v) for v in r] for r in csv.reader(rows[1:])], float)
+    except ValueError as e:
+        raise ValueError(f"path {str(path)!r}: every row after the header must be two "
+                         f"numbers ({e})") from None
+    ts = None
+    for ln in comments:
+        m = re.match(r"#\s*Ts_s\s*=\s*(\S+)", ln)
+        if m:
+            ts = float(m.group(1))
+    return names, data.reshape(-1, len(names)) if data.size else data, ts
+
+
+def _columns_from_npy(path):
+    arr = np.load(path, allow_pickle=False)
+    if arr.dtype.names:
+        names = list(arr.dtype.names)
+        return names, np.column_stack([arr[n].astype(float) for n in names]), None
+    arr = np.asarray(arr, float)
+    if arr.ndim != 2 or arr.shape[1] != 2:
+        raise ValueError(f"path {str(path)!r} must hold fields (t_s or k, pes) or an "
+                         f"(n, 2) array of t_s and pes, got shape {arr.shape}")
+    return ["t_s", "pes"], arr, None
+
+
+def read_record(path, *, Ts=None):
+    """Read a PES record in the layout of this module's docstring; returns a
+    :class:`Record`.  ``Ts`` is needed for a ``k`` record without a ``Ts_s`` comment,
+    and must agree with the ``t_s`` column's spacing when both are given."""
+    path = pathlib.Path(path)
+    if path.suffix not in (".csv", ".npy"):
+        raise ValueError(f"path must end in .csv or .npy, got {str(path)!r}")
+    names, data, ts_comment = (_columns_from_csv if path.suffix == ".csv"
+                               else _columns_from_npy)(path)
+    if len(names) != 2 or names[0] not in ("t_s", "k") or names[1] != "pes":
+        raise ValueError(f"path {str(path)!r}: the columns must be (t_s or k, pes), got {names}")
+    if data.shape[0] < 2:
+        raise ValueError(f"path {str(path)!r} holds {data.shape[0]} samples, need >= 2")
+    first, pes = data[:, 0], data[:, 1]
+    Ts = ts_comment if Ts is None else positive("Ts", Ts)
+    if names[0] == "t_s":
+        step = float(np.mean(np.diff(first)))
+        Ts = step if Ts is None else Ts
+        if step <= 0 or np.max(np.abs(np.diff(first) - Ts)) > 1e-6 * Ts:
+            raise ValueError(f"path {str(path)!r}: t_s must be uniform with step Ts = {Ts!r} s")
+        index = first / Ts
+    else:
+        if Ts is None:
+            raise ValueError(f"Ts must be given for a k record without a Ts_s comment "
+                             f"({str(path)!r})")
+        index = first
+        if np.any(np.diff(index) != 1):
+            raise ValueError(f"path {str(path)!r}: k must count 0, 1, 2, ... in steps of 1")
+    if abs(index[0] - round(index[0])) > 1e-6 or index[0] < -0.5:
+        raise ValueError(f"path {str(path)!r}: the first sample must lie on a sample "
+                         f"k >= 0 of the excitation, got k = {index[0]:g}")
+    return Record(pes, float(Ts), int(round(index[0])))
+
+
+def _longest_run(mask):
+    """(length, first index) of the longest run of True in a boolean array."""
+    edges = np.diff(np.concatenate([[0], mask.astype(np.int8), [0]]))
+    starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
+    if starts.size == 0:
+        return 0, 0
+    i = int(np.argmax(ends - starts))
+    return int(ends[i] - starts[i]), int(starts[i])
+
+
+def check_record(pes, tones_hz, Ts, *, settle=0):
+    """The record, checked: finite, not clipped, long enough to resolve the tones
+    after ``settle`` samples, not growing (a loop that logged it unstable), and every
+    tone present (fit amplitude above :data:`TONE_SNR` standard errors).  Returns the
+    record as a float array; a bad record raises ValueError saying what is wrong."""
+    raw = np.asarray(pes, dtype=float) if np.ndim(pes) == 1 else None
+    if raw is None:
+        raise ValueError(f"pes must be a 1-D record, got shape {np.shape(pes)}")
+    bad = np.flatnonzero(~np.isfinite(raw))
+    if bad.size:
+        raise ValueError(f"pes must contain only finite values: {raw[bad[0]]} at index "
+                         f"{bad[0]} ({bad.size} samples); a record that ends in inf or NaN "
+                         "comes from an unstable loop or a broken log")
+    tones = finite_array("tones_hz", tones_hz, ndim=1)
+    Ts = positive("Ts", Ts)
+    settle = count("settle", settle, 0, high=max(raw.size - 1, 0))
+    for name, sign in (("largest", 1.0), ("smallest", -1.0)):
+        v = sign * raw
+        top = v.max()
+        run, at = _longest_run(v == top)
+        n_top = int(np.count_nonzero(v == top))
+        below = v[v < top]
+        n_next = int(np.count_nonzero(below == below.max())) if below.size else 0
+        if raw.max() > raw.min() and (run >= CLIP_RUN or n_top >= CLIP_RUN and n_top > 2 * n_next):
+            raise ValueError(f"pes looks clipped: {n_top} samples at its {name} value "
+                             f"{sign * top:g} (runs up to {run} consecutive samples, from index "
+                             f"{at}; the next level holds {n_next}); lower the tone amplitude "
+                             "or widen the monitor's full-scale range")
+    x = raw[settle:]
+    spacing = np.min(np.diff(np.sort(tones))) if tones.size > 1 else tones[0] / 10
+    need = max(int(np.ceil(1.0 / (spacing * Ts))), 2 * tones.size + 1, 3)
+    if spacing <= 0 or x.size < need:
+        raise ValueError(f"pes is too short to resolve the tones: {x.size} samples after "
+                         f"settle = {settle}, need >= {need} (1/(tone spacing {spacing:g} Hz "
+                         f"x Ts)); log longer or space the tones wider")
+    tenth = max(x.size // 10, 1)
+    growth = np.std(x[-tenth:]) / max(np.std(x[:tenth]), 1e-300)
+    if growth > 10.0:
+        raise ValueError(f"pes grows {growth:.3g}-fold over the record: the closed loop that "
+                         "logged it is unstable (or far from steady state; raise settle)")
+    c = tone_responses(x, tones, Ts)
+    k = np.arange(x.size)
+    fit = np.real(np.exp(1j * np.outer(k, 2 * np.pi * tones * Ts)) @ c)
+    se = np.std(x - fit) * np.sqrt(2.0 / x.size)
+    weak = np.flatnonzero(np.abs(c) <= TONE_SNR * max(se, 1e-300))
+    if weak.size:
+        raise ValueError(f"tones_hz {tones[weak].tolist()!r:.80} are not in the record: their "
+                         f"fitted amplitudes are within {TONE_SNR:g} standard errors "
+                         f"({se:.3g}) of zero; check the tones, Ts and the record")
+    return raw
+
+
+def controller_response(controller, notches, tones_hz):
+    """C N at the tones from the drive's controller (a discrete python-control system)
+    and notches ((b, a) pairs at the controller's dt)."""
+    Ts = lti.sampling_period(controller)
+    tones = finite_array("tones_hz", tones_hz, ndim=1)
+    CN = lti.response_hz(controller, tones)
+    for b, a in notch_list("notches", notches):
+        CN = CN * lti.filter_response(b, a, tones, Ts=Ts)
+    return CN
+
+
+def analyse(pes, tones_hz, bpf, *, Ts, CN, amplitude=1.0, settle=0, start=0, mu=None,
+            rigid=None):
+    """The estimates from a PES record already checked: LMS (31) and lambda* (21) on
+    the band-passed record after ``settle``, and the corrected estimate from the tone fit
+    with the loop's C N at the tones (``CN``); ``start`` is the record's first sample
+    since the excitation began.  Returns an :class:`Estimate`."""
+    pes = finite_array("pes", pes, ndim=1)
+    b, a = filter_pair("bpf", bpf)
+    tones = finite_array("tones_hz", tones_hz, ndim=1)
+    settle, start = count("settle", settle, 0, high=pes.size - 3), count("start", start)
+    amplitude = positive("amplitude", amplitude)
+    filtered = signal.lfilter(b, a, pes)
+    x = filtered[settle:]
+    mu = DEFAULT_MU_FRACTION * estimator.theorem1_step_limit(x) if mu is None else positive("mu", mu)
+    lam = estimator.lms(x, mu)
+    phase = np.exp(-2j * np.pi * tones * Ts * (start + settle))
+    T = tone_responses(pes[settle:], tones, Ts, amplitude=amplitude) * phase
+    P = open_loop_from_closed(T, CN)
+    corrected, interior = mode_peak(tones, P, rigid=rigid)
+    return Estimate(
+        lms_hz=float(estimator.frequency_hz(np.mean(lam[lam.size // 2:]), Ts)),
+        lambda_star_hz=float(estimator.frequency_hz(estimator.lambda_star(x), Ts)),
+        corrected_hz=corrected, corrected_interior=interior, mu=float(mu),
+        excitation=estimator.excitation(tones, Ts, pes.size, amplitude=amplitude),
+        pes=pes, filtered=filtered, lam=lam, settle=settle, plant=P)
+
+
+def estimate_from_pes(pes, tones_hz, *, Ts, controller, notches=(), amplitude, bpf=None,
+                      settle=None, start=0, mu=None, rigid=None):
+    """The estimation experiment from a logged PES record, with no plant model.
+
+    ``pes``: the record (1-D, the plant's output units, or a :class:`Record`, whose
+    ``Ts`` and ``start`` are then used); ``tones_hz`` and ``amplitude`` (the plant's input
+    units) the excitation that was applied at the actuator input from sample 0;
+    ``controller`` and ``notches`` the drive's own, as they were while logging;
+    ``bpf`` = (b, a) (default: (12) centred on the tone band, r = :data:`DEFAULT_BPF_R`);
+    the first ``settle`` samples (default a tenth of the record) are the loop's
+    transient.  ``rigid``: the rigid body's response at the tones (default 1/w^2).
+    Returns the :class:`Estimate` :func:`adaptive_servo.experiment.estimate` returns.
+    """
+    if isinstance(pes, Record):
+        pes, Ts, start = pes.pes, pes.Ts, pes.start
+    Ts = positive("Ts", Ts)
+    if abs(lti.sampling_period(controller) - Ts) > 1e-9 * Ts:
+        raise ValueError(f"controller.dt must equal Ts = {Ts!r}, got {controller.dt!r}")
+    n = np.size(pes)
+    settle = n // 10 if settle is None else count("settle", settle, 0, high=max(n // 2, 0))
+    tones = finite_array("tones_hz", tones_hz, ndim=1)
+    for i, f in enumerate(tones):
+        if not 0 < f < 0.5 / Ts:
+            raise ValueError(f"tones_hz[{i}] must lie in (0, {0.5 / Ts:g}) Hz, got {f!r}")
+    pes = check_record(pes, tones, Ts, settle=settle)
+    if bpf is None:
+        bpf = estimator.bandpass(0.5 * (tones.min() + tones.max()), DEFAULT_BPF_R, Ts)
+    return analyse(pes, tones, bpf, Ts=Ts, CN=controller_response(controller, notches, tones),
+                   amplitude=positive("amplitude", amplitude), settle=settle,
+                   start=count("start", start), mu=mu, rigid=rigid)
+
+
+_KINDS = ("excitation_to_pes", "open_loop", "plant")
+
+
+def plant_from_response(response, CN, *, of="excitation_to_pes"):
+    """The plant's response from a measured one: the excitation-to-PES response T
+    (P = -T/(1 + C N T)), the open loop L = C N P (P = L / (C N)) or the plant itself."""
+    if of not in _KINDS:
+        raise ValueError(f"of must be one of {_KINDS}, got {of!r}")
+    H = np.asarray(response, complex)
+    if of == "excitation_to_pes":
+        return open_loop_from_closed(H, CN)
+    return H / CN if of == "open_loop" else H
+
+
+def estimate_from_response(f_hz, response, *, controller, notches=(), of="excitation_to_pes",
+                           rigid=None):
+    """Corrected estimate from a measured frequency response (a dynamic signal
+    analyser's sweep): ``f_hz`` an evenly spaced grid around the mode, ``response`` the
+    complex values there (``of``: excitation to PES, open loop or plant).  Returns
+    (frequency_hz, interior) of the mode's peak, as in :func:`estimate_from_pes`."""
+    f = finite_array("f_hz", f_hz, ndim=1)
+    Ts = lti.sampling_period(controller)
+    if f.size < 3 or np.any(np.abs(np.diff(f) - (f[1] - f[0])) > 1e-6 * abs(f[1] - f[0])):
+        raise ValueError(f"f_hz must be an evenly spaced grid of >= 3 frequencies, got {f.size}")
+    if np.any((f <= 0) | (f >= 0.5 / Ts)) or f[1] <= f[0]:
+        raise ValueError(f"f_hz must ascend inside (0, {0.5 / Ts:g}) Hz")
+    H = np.asarray(response, complex)
+    if H.shape != f.shape or not np.all(np.isfinite(H)):
+        raise ValueError(f"response must hold {f.size} finite complex values, got {H.shape}")
+    P = plant_from_response(H, controller_response(controller, notches, f), of=of)
+    return mode_peak(f, P, rigid=rigid)
