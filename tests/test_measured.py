@@ -132,19 +132,33 @@ def test_bad_records_raise_clear_errors():
         measured.estimate_from_pes(nan, tones, **kw)
     with pytest.raises(ValueError, match="pes is too short to resolve the tones"):
         measured.estimate_from_pes(pes[:1000], tones, **kw)      # 1/(50 Hz Ts) = 1008 samples
-    clipped = np.clip(pes, -np.inf, 0.8 * pes.max())
-    with pytest.raises(ValueError, match="pes looks clipped: .* samples at its largest value"):
+    clipped = np.clip(pes, -np.inf, 0.5 * pes.max())
+    with pytest.raises(ValueError, match="pes looks clipped: .* consecutive samples at its largest"):
         measured.estimate_from_pes(clipped, tones, **kw)
     with pytest.raises(ValueError, match=r"tones_hz \[6025.0, 6075.0\] are not in the record"):
         measured.estimate_from_pes(pes, np.append(tones, [6025.0, 6075.0]), **kw)
-    low = np.clip(pes, pes.min() * 0.9, np.inf)                  # a few runs only
+    low = np.clip(pes, pes.min() * 0.5, np.inf)
     with pytest.raises(ValueError, match="pes looks clipped: .* at its smallest value"):
         measured.estimate_from_pes(low, tones, **kw)
+    coarse = np.round(pes / (0.3 * pes.max())) * 0.3 * pes.max()       # 7 levels
+    with pytest.raises(ValueError, match=r"pes takes only \d distinct values \(< 8\)"):
+        measured.estimate_from_pes(coarse, tones, **kw)
     grow = pes * np.exp(np.arange(pes.size) / 4000)
     with pytest.raises(ValueError, match="grows .*-fold.*closed loop that logged it is unstable"):
         measured.estimate_from_pes(grow, tones, **kw)
     with pytest.raises(ValueError, match="controller.dt must equal Ts"):
         measured.estimate_from_pes(pes, tones, **{**kw, "Ts": 2 * loop.Ts})
+
+
+def test_a_quantised_record_passes_the_checks_and_keeps_its_estimate():
+    loop, tones, pes = _ieej_record()
+    rng = np.random.default_rng(5)
+    kw = dict(Ts=loop.Ts, controller=loop.controller, amplitude=1.0)
+    exact = measured.estimate_from_pes(pes, tones, **kw).corrected_hz
+    for lsb in (np.max(np.abs(pes)) / 2048, np.max(np.abs(pes)) / 32):
+        q = lsb * np.round((pes + 0.05 * np.std(pes) * rng.standard_normal(pes.size)) / lsb)
+        r = measured.estimate_from_pes(q, tones, **kw)
+        assert abs(r.corrected_hz / exact - 1) < 0.002 and r.corrected_hz != exact
 
 
 def test_a_noisy_record_still_passes_the_tone_check():

@@ -35,7 +35,8 @@ from . import estimator
 from .correction import mode_peak, open_loop_from_closed, tone_responses
 
 __all__ = [
-    "DEFAULT_MU_FRACTION", "DEFAULT_BPF_R", "CLIP_RUN", "TONE_SNR", "Estimate", "Record",
+    "DEFAULT_MU_FRACTION", "DEFAULT_BPF_R", "CLIP_RUN", "MIN_LEVELS", "TONE_SNR",
+    "Estimate", "Record",
     "write_record", "read_record", "check_record", "controller_response", "analyse",
     "estimate_from_pes", "plant_from_response", "estimate_from_response"
 ]
@@ -50,11 +51,17 @@ DEFAULT_BPF_R = 0.6
 """Pole radius r of the band-pass filter (12) :func:`estimate_from_pes` builds when
 none is given, centred on the middle of the tone band."""
 
-CLIP_RUN = 5
-"""A record is taken as clipped (a saturated D/A monitor or ADC) when it sits at its
-largest (or smallest) value for this many consecutive samples, or holds that value at
-least this often and more than twice as often as the next level in (a signal that is not
-clipped thins out towards its extremes)."""
+CLIP_RUN = 3
+"""A record that sits at its largest (or smallest) value for this many consecutive
+samples is taken as clipped (a saturated D/A monitor or ADC).  A fast multi-tone record
+clipped only at its highest peaks leaves runs of one or two samples, which cannot be told
+from its own quantised peaks: keep the monitor's full-scale range above the record's
+peak (the chapter "Your own drive" shows the trade)."""
+
+MIN_LEVELS = 8
+"""A record with fewer distinct values than this is refused: the monitor's step is too
+coarse for the signal (the chapter "Your own drive" shows estimates moving by tens of Hz
+at about ten levels)."""
 
 TONE_SNR = 5.0
 """A tone is "in the record" when its fitted amplitude exceeds this many standard
@@ -199,7 +206,7 @@ def _longest_run(mask):
 
 
 def check_record(pes, tones_hz, Ts, *, settle=0):
-    """The record, checked: finite, not clipped, long enough to resolve the tones
+    """The record, checked: finite, on enough levels, not clipped, long enough to resolve the tones
     after ``settle`` samples, not growing (a loop that logged it unstable), and every
     tone present (fit amplitude above :data:`TONE_SNR` standard errors).  Returns the
     record as a float array; a bad record raises ValueError saying what is wrong."""
@@ -214,18 +221,17 @@ def check_record(pes, tones_hz, Ts, *, settle=0):
     tones = finite_array("tones_hz", tones_hz, ndim=1)
     Ts = positive("Ts", Ts)
     settle = count("settle", settle, 0, high=max(raw.size - 1, 0))
-    for name, sign in (("largest", 1.0), ("smallest", -1.0)):
-        v = sign * raw
-        top = v.max()
-        run, at = _longest_run(v == top)
-        n_top = int(np.count_nonzero(v == top))
-        below = v[v < top]
-        n_next = int(np.count_nonzero(below == below.max())) if below.size else 0
-        if raw.max() > raw.min() and (run >= CLIP_RUN or n_top >= CLIP_RUN and n_top > 2 * n_next):
-            raise ValueError(f"pes looks clipped: {n_top} samples at its {name} value "
-                             f"{sign * top:g} (runs up to {run} consecutive samples, from index "
-                             f"{at}; the next level holds {n_next}); lower the tone amplitude "
-                             "or widen the monitor's full-scale range")
+    levels = np.unique(raw).size
+    if levels < MIN_LEVELS:
+        raise ValueError(f"pes takes only {levels} distinct values (< {MIN_LEVELS}): the "
+                         "monitor's step is too coarse for the signal; narrow the full-scale "
+                         "range or raise the tone amplitude")
+    for name, mask in (("largest", raw == raw.max()), ("smallest", raw == raw.min())):
+        run, at = _longest_run(mask)
+        if run >= CLIP_RUN and raw.max() > raw.min():
+            raise ValueError(f"pes looks clipped: {run} consecutive samples at its {name} "
+                             f"value {raw[at]:g} from index {at} (>= {CLIP_RUN}); lower the "
+                             "tone amplitude or widen the monitor's full-scale range")
     x = raw[settle:]
     spacing = np.min(np.diff(np.sort(tones))) if tones.size > 1 else tones[0] / 10
     need = max(int(np.ceil(1.0 / (spacing * Ts))), 2 * tones.size + 1, 3)
