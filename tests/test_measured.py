@@ -252,3 +252,15 @@ def test_recipe_rejects_bad_input():
         recipe.design_notches([np.zeros(100)], tone_sets[:1])
     with pytest.raises(ValueError, match="one record per tone set"):
         recipe.design_notches([np.zeros(100)], tone_sets, controller=loop.controller)
+
+
+def test_estimate_from_pes_checks_its_other_arguments():
+    loop, tones, pes = _ieej_record()
+    kw = dict(Ts=loop.Ts, controller=loop.controller, amplitude=1.0)
+    with pytest.raises(ValueError, match="tones_hz must be distinct tones"):
+        measured.estimate_from_pes(pes, np.append(tones, tones[0]), **kw)
+    with pytest.raises(TypeError, match="controller must be a discrete"):
+        measured.estimate_from_pes(pes, tones, **{**kw, "controller": "C"})
+    rec = measured.Record(pes, loop.Ts)
+    with pytest.raises(ValueError, match="Ts must be None or the record's Ts"):
+        measured.estimate_from_pes(rec, tones, **{**kw, "Ts": 2 * loop.Ts})

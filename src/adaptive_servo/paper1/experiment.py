@@ -288,7 +288,8 @@ def estimate(loop, tones_hz, bpf, *, n=20000, seed=0, amplitude=1.0, noise=None,
     at the actuator input; ``noise`` (a :class:`Noise` in the plant's output units, or
     None for a noise-free run) is added at the output and reaches the PES through S; the
     band-pass filter ``bpf`` = (b, a) cleans the PES; the LMS recursion (31) runs with
-    step ``mu`` (default :data:`DEFAULT_MU_FRACTION` of 1/gamma).  The first ``settle``
+    step ``mu`` (default
+    :data:`~adaptive_servo.paper1.measured.DEFAULT_MU_FRACTION` of 1/gamma).  The first ``settle``
     samples (default :func:`settle_samples`) are the loop's transient and are not used.
     Returns an :class:`Estimate`.
     """

@@ -6,7 +6,7 @@ the known excitation (tones and amplitude) and the drive's own controller and no
 the record is fitted tone by tone (a swept-sine fit, not LMS), the plant recovered as
 P = -T/(1 + C N T), the rigid body divided out and the peak picked on the tone grid
 (:mod:`~adaptive_servo.paper1.correction`).  The paper's LMS estimate (31) and lambda* (21)
-run on the band-passed record as in :func:`adaptive_servo.experiment.estimate`.
+run on the band-passed record as in :func:`adaptive_servo.paper1.experiment.estimate`.
 
 Record layout (:func:`read_record`, :func:`write_record`)
     A CSV file with a header row naming two columns, the first ``t_s`` (time [s] since
@@ -29,7 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import signal
 
-from ..base.checks import count, filter_pair, finite_array, notch_list, positive
+from ..base.checks import count, filter_pair, finite_array, notch_list, positive, system
 from ..core import lti
 from . import estimator
 from .correction import mode_peak, open_loop_from_closed, tone_responses
@@ -71,8 +71,9 @@ probability exp(-12.5), about 4e-6."""
 
 @dataclass(frozen=True)
 class Estimate:
-    """Result of :func:`adaptive_servo.experiment.estimate` and :func:`estimate_from_pes`
-    (frequencies in Hz; signals in the loop's own units).
+    """Result of :func:`adaptive_servo.paper1.experiment.estimate` and
+    :func:`~adaptive_servo.paper1.measured.estimate_from_pes` (frequencies in Hz; signals
+    in the loop's own units).
 
     ``lms_hz``: the paper's estimate, the time average of lambda over the second half of
     the LMS run, as a frequency (22); ``lambda_star_hz``: R(1)/R(0) of the band-passed
@@ -233,9 +234,11 @@ def check_record(pes, tones_hz, Ts, *, settle=0):
                              f"value {raw[at]:g} from index {at} (>= {CLIP_RUN}); lower the "
                              "tone amplitude or widen the monitor's full-scale range")
     x = raw[settle:]
+    if tones.size == 0 or np.unique(tones).size != tones.size or np.any(tones <= 0):
+        raise ValueError(f"tones_hz must be distinct positive tones, got {tones_hz!r:.60}")
     spacing = np.min(np.diff(np.sort(tones))) if tones.size > 1 else tones[0] / 10
     need = max(int(np.ceil(1.0 / (spacing * Ts))), 2 * tones.size + 1, 3)
-    if spacing <= 0 or x.size < need:
+    if x.size < need:
         raise ValueError(f"pes is too short to resolve the tones: {x.size} samples after "
                          f"settle = {settle}, need >= {need} (1/(tone spacing {spacing:g} Hz "
                          f"x Ts)); log longer or space the tones wider")
@@ -298,23 +301,29 @@ def estimate_from_pes(pes, tones_hz, *, Ts, controller, notches=(), amplitude, b
                       settle=None, start=0, mu=None, rigid=None):
     """The estimation experiment from a logged PES record, with no plant model.
 
-    ``pes``: the record (1-D, the plant's output units, or a :class:`Record`, whose
-    ``Ts`` and ``start`` are then used); ``tones_hz`` and ``amplitude`` (the plant's input
+    ``pes``: the record (1-D, the plant's output units, or a
+    :class:`~adaptive_servo.paper1.measured.Record`, whose ``Ts`` and ``start`` are then
+    used, ``Ts`` None or equal); ``tones_hz`` and ``amplitude`` (the plant's input
     units) the excitation that was applied at the actuator input from sample 0;
     ``controller`` and ``notches`` the drive's own, as they were while logging;
-    ``bpf`` = (b, a) (default: (12) centred on the tone band, r = :data:`DEFAULT_BPF_R`);
+    ``bpf`` = (b, a) (default: (12) centred on the tone band,
+    r = :data:`~adaptive_servo.paper1.measured.DEFAULT_BPF_R`);
     the first ``settle`` samples (default a tenth of the record) are the loop's
     transient.  ``rigid``: the rigid body's response at the tones (default 1/w^2).
-    Returns the :class:`Estimate` :func:`adaptive_servo.experiment.estimate` returns.
+    Returns the :class:`~adaptive_servo.paper1.measured.Estimate` that
+    :func:`adaptive_servo.paper1.experiment.estimate` returns.
     """
     if isinstance(pes, Record):
+        if Ts is not None and abs(positive("Ts", Ts) - pes.Ts) > 1e-9 * pes.Ts:
+            raise ValueError(f"Ts must be None or the record's Ts = {pes.Ts!r}, got {Ts!r}")
         pes, Ts, start = pes.pes, pes.Ts, pes.start
     Ts = positive("Ts", Ts)
-    if abs(lti.sampling_period(controller) - Ts) > 1e-9 * Ts:
-        raise ValueError(f"controller.dt must equal Ts = {Ts!r}, got {controller.dt!r}")
+    system("controller", controller, Ts)
     n = np.size(pes)
     settle = n // 10 if settle is None else count("settle", settle, 0, high=max(n // 2, 0))
     tones = finite_array("tones_hz", tones_hz, ndim=1)
+    if tones.size == 0 or np.unique(tones).size != tones.size:
+        raise ValueError(f"tones_hz must be distinct tones (at least one), got {tones_hz!r:.60}")
     for i, f in enumerate(tones):
         if not 0 < f < 0.5 / Ts:
             raise ValueError(f"tones_hz[{i}] must lie in (0, {0.5 / Ts:g}) Hz, got {f!r}")

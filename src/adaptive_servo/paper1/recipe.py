@@ -2,10 +2,10 @@
 and estimate the next mode with the notches already in the loop.
 
 From a :class:`~adaptive_servo.core.loop.Loop` the experiment is run mode by mode
-(:func:`adaptive_servo.experiment.estimate`), each on the loop with the notches designed
-so far; from logged records (one per tone set, :func:`~adaptive_servo.paper1.measured.
-estimate_from_pes`) each record is corrected with the notches that were in the loop when
-it was logged.  The corrected estimate undoes the loop's C N, so it does not depend on
+(:func:`adaptive_servo.paper1.experiment.estimate`), each on the loop with the notches
+designed so far; from logged records, one per tone set
+(:func:`~adaptive_servo.paper1.measured.estimate_from_pes`), each record is corrected with
+the notches that were in the loop when it was logged.  The corrected estimate undoes the loop's C N, so it does not depend on
 which notches were in while logging; the order matters for the paper's LMS estimate and
 for a loop that is stable only once the first notch is in.  Put the mode that peaks
 highest in the loop gain first.
