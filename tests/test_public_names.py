@@ -28,6 +28,9 @@ STABLE = {
                                                    "settle", "lam0"],
     "adaptive_servo.fixed_point.notch_section": ["lam", "depth_db", "xi", "data",
                                                  "lam_bits", "post_shift"],
+    "adaptive_servo.experiment.estimate_from_pes": ["pes", "tones_hz", "Ts", "controller",
+                                                    "notches", "amplitude", "bpf", "settle"],
+    "adaptive_servo.recipe.design_notches": ["source", "tone_sets"],
 }
 
 
