@@ -22,9 +22,8 @@ Quantisation (:func:`quantize`)
 Shifts (rounding modes, ``"truncate"`` and ``"round"``)
     ``R(v, s)`` for an integer v and s > 0: ``"truncate"`` is ``v >> s`` (arithmetic
     shift, floor: what CMSIS-DSP's C code does, a bias of -1/2 LSB on average);
-    ``"round"`` is ``(v + 2**(s-1)) >> s`` (nearest, ties towards +inf: the rounding
-    mode of DSPs whose MAC rounds; CMSIS-DSP's Q15 biquads truncate on every build, and
-    only its Helium Q31 path rounds its low bits).  s <= 0 is ``v << -s``.
+    ``"round"`` is ``(v + 2**(s-1)) >> s`` (nearest, ties to +inf, as a rounding MAC;
+    CMSIS-DSP's Q15 biquads truncate on every build).  s <= 0 is ``v << -s``.
 
 Biquad, Direct Form I (:func:`section`, :func:`biquad`), as ``arm_biquad_cascade_df1``
     From scipy's ``(b, a)`` (a[0] = 1) the section keeps b0, b1, b2 and the feedback
