@@ -92,7 +92,6 @@ Notch (61) (:func:`notch_section`)
 from dataclasses import dataclass
 
 import numpy as np
-
 from scipy import optimize, signal
 
 from ..base.checks import below_nyquist, count, finite_array, in_range, instance, positive
