@@ -3,13 +3,14 @@ that names the argument.  The last test makes sure no public function is forgott
 
 import inspect
 
+import control
 import numpy as np
 import pytest
 
 from adaptive_servo import margins, correction, ieej, population, tracking
 from adaptive_servo import (actuator, batched, estimator, experiment, fleet, fxlms, hdd, lti, notch, paper,
                             plotting, report, theorem)
-from adaptive_servo import bias
+from adaptive_servo import Loop, bias
 from adaptive_servo import rare, scale
 
 from fuzz_table import PRESENTATION  # noqa: E402 - the figure helpers, exempt in both
@@ -24,6 +25,11 @@ X = np.cos(0.7 * np.arange(200)) + 0.1 * np.sin(0.3 * np.arange(200))
 ONE = np.array([7400.0])
 RARE_POP = rare.Population()
 RARE_X = RARE_POP.sample(4, np.random.default_rng(0))
+
+_SS = control.ss(L)
+NAN_L = control.ss(_SS.A * NAN, _SS.B, _SS.C, _SS.D, TS)
+INF_C = control.ss(control.ss(hdd.controller()).A, control.ss(hdd.controller()).B * np.inf,
+                   control.ss(hdd.controller()).C, control.ss(hdd.controller()).D, TS)
 
 # (function, args, kwargs, exception, fragment of the message)
 CASES = [
@@ -70,6 +76,14 @@ CASES = [
     (margins.phase_crossovers_hz, (hdd.actuator(),), {}, ValueError, "loop must be discrete"),
     (margins.gain_margin_db, (hdd.actuator(),), {}, ValueError, "loop must be discrete"),
     (hdd.peak_gain_db, (L, 8000.0, 7000.0), {}, ValueError, "f_hi_hz must exceed f_lo_hz"),
+    # a NaN or inf matrix is refused by the shared system check (issue 24, item 8)
+    (hdd.peak_gain_db, (NAN_L, 5000.0, 9000.0), {}, ValueError,
+     r"loop must have finite matrices .*loop\.A"),
+    (margins.margins, (control.tf([1.0, np.inf], [1.0, 0.5], TS),), {}, ValueError,
+     r"loop must have finite matrices .*loop\.num"),
+    (Loop, (NAN_L, hdd.controller()), {}, ValueError, r"plant must have finite matrices"),
+    (Loop, (hdd.plant(), INF_C), {}, ValueError, r"controller must have finite matrices .*\.B"),
+    (lti.response_hz, (NAN_L, 100.0), {}, ValueError, r"sys must have finite matrices"),
     (hdd.peak_gain_db, (L, 7000.0, 12000.0), {}, ValueError, "f_hi_hz must lie in"),
     (hdd.blended_eq2, (-1.0,), {}, ValueError, "c must lie in"),
     (hdd.controller, (), {"estimator_model": (1.0, 2.0)}, ValueError, "estimator_model must be"),

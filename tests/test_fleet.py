@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from adaptive_servo import margins, lti
-from adaptive_servo import fleet, hdd, notch, paper
+from adaptive_servo import Loop, fleet, hdd, notch, paper
 
 TS = paper.TS
 F1 = np.array([7400.0, 6900.0, 8100.0])
@@ -104,6 +104,29 @@ def test_evaluate_equals_the_per_drive_functions(model):
     assert not np.array_equal(fleet.evaluate(drives.plants(), hdd.controller(), {"none": []},
                                              f_hz=f)["none"].phase_margin_deg,
                               out["none"].phase_margin_deg) or model == "derived"
+
+
+@pytest.mark.parametrize("gain", [2.0, 0.5])
+def test_order_zero_filter_agrees_with_loop(gain):
+    """A filter ([g], [1]) is a gain with no state (issue 24, item 3): evaluate,
+    drive_radius and closed_loop_radii take it, and agree with Loop drive by drive
+    (gain 2 makes these drives unstable, 0.5 keeps them stable)."""
+    drives = fleet.Fleet(F1, F2, XI, XI, np.zeros(3))
+    f = np.geomspace(50, 0.5 / TS, 3000)       # to Nyquist: the gain margin may sit there
+    pair = ([gain], [1.0])
+    out = fleet.evaluate(drives.plants(), hdd.controller(), {"g": [pair]}, f_hz=f)["g"]
+    rad = fleet.drive_radius(F1, F2, XI, xi2=XI, notches=[pair])
+    radii = fleet.closed_loop_radii(F1, F2, XI, xi2=XI, strategies={"g": [pair]})["g"]
+    for i in range(3):
+        loop = Loop(hdd.plant(((F1[i], XI[i]), (F2[i], XI[i]))), hdd.controller(), [pair])
+        m = loop.margins()
+        poles = control.poles(loop.sensitivity())
+        assert out.stable[i] == loop.is_stable() == (gain < 1)
+        assert rad[i] == pytest.approx(np.abs(poles).max(), rel=1e-9)
+        assert radii[i] == rad[i]
+        assert out.crossover_hz[i] == pytest.approx(m.crossover_hz, rel=1e-4)
+        assert out.phase_margin_deg[i] == pytest.approx(m.phase_margin_deg, abs=1e-3)
+        assert out.gain_margin_db[i] == pytest.approx(m.gain_margin_db, abs=1e-3)
 
 
 def test_evaluate_rejects_notches_for_another_number_of_drives():

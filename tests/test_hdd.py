@@ -298,3 +298,17 @@ def test_subresonant_gain_is_the_modes_magnitude():
     ratio = (abs(lti.response_hz(hdd.open_loop(modes), f))
              / abs(lti.response_hz(hdd.open_loop(()), f)))
     assert ratio == pytest.approx(expected, rel=2e-3)
+
+
+@pytest.mark.parametrize("ts", [np.float32(TS), np.array(TS), np.array([TS])[0]],
+                         ids=["float32", "0-d", "float64"])
+def test_numpy_sampling_periods_are_converted_to_python_floats(ts):
+    """Ts given as np.float32 or a 0-d array (issue 24, item 9) is converted at entry:
+    python-control, which takes no float32 timebase, gets a Python float, and the
+    systems equal those built from float(ts)."""
+    for build in (lambda t: hdd.controller(Ts=t), lambda t: hdd.plant(Ts=t),
+                  lambda t: hdd.discretize_with_delay(hdd.actuator(), t, 0.0),
+                  lambda t: hdd.paper_loop(Ts=t).open_loop()):
+        ours, ref = build(ts), build(float(ts))
+        assert type(ours.dt) is float and ours.dt == float(ts)
+        assert np.array_equal(ours.A, ref.A) and np.array_equal(ours.B, ref.B)

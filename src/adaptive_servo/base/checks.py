@@ -144,9 +144,25 @@ def system(name, sys, Ts=None, *, siso=True):
     if siso and (sys.ninputs != 1 or sys.noutputs != 1):
         raise ValueError(f"{name} must be SISO, got {sys.ninputs} inputs and "
                          f"{sys.noutputs} outputs")
+    _finite_system(name, sys)
     if Ts is not None and not np.isclose(float(dt), Ts, rtol=1e-9, atol=0.0):
         raise ValueError(f"{name}.dt must equal Ts = {Ts!r}, got {dt!r}")
     return float(dt)
+
+
+def _finite_system(name, sys):
+    """NaN or inf in a system's matrices (or its coefficients) is refused: every
+    response, margin and pole computed from it would be NaN or a LinAlgError."""
+    if isinstance(sys, control.StateSpace):
+        parts = (("A", sys.A), ("B", sys.B), ("C", sys.C), ("D", sys.D))
+    else:
+        parts = (("num", np.concatenate([np.ravel(c) for row in sys.num for c in row])),
+                 ("den", np.concatenate([np.ravel(c) for row in sys.den for c in row])))
+    for label, m in parts:
+        m = np.asarray(m)
+        if m.dtype.kind not in "biufc" or not np.isfinite(m).all():
+            raise ValueError(f"{name} must have finite matrices (no NaN or inf), got "
+                             f"non-finite entries in {name}.{label}")
 
 
 def filter_pair(name, pair):

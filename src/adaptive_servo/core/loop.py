@@ -12,8 +12,8 @@ L = C N P, the sensitivity S = 1/(1 + L), and the excitation reaches the PES thr
 import control
 import numpy as np
 
-from ..base.checks import notch_list
-from .lti import filter_system, response_hz, sampling_period
+from ..base.checks import notch_list, system
+from .lti import filter_system, response_hz
 from .margins import closed_loop_stable, margins
 
 __all__ = ["Loop"]
@@ -25,10 +25,7 @@ def _siso_discrete(name, sys):
                          f"got {type(sys).__name__}")
     if sys.ninputs != 1 or sys.noutputs != 1:
         raise ValueError(f"{name} must be SISO, got {sys.ninputs} inputs and {sys.noutputs} outputs")
-    try:
-        sampling_period(sys)
-    except ValueError:
-        raise ValueError(f"{name} must be discrete with a numeric dt, got dt={sys.dt!r}") from None
+    system(name, sys)           # discrete, numeric dt, finite matrices
     return control.ss(sys)
 
 

@@ -265,10 +265,11 @@ def series_with_filters(controller, b, a, *, n):
     a = np.pad(a, ((0, 0), (0, order + 1 - a.shape[1]))) / a[:, :1]
     # controllable canonical form of each filter
     An = np.zeros((n, order, order))
-    An[:, 0, :] = -a[:, 1:]
     An[:, np.arange(1, order), np.arange(order - 1)] = 1.0
     Bn = np.zeros((n, order))
-    Bn[:, 0] = 1.0
+    if order:                            # an order-0 filter is a gain: no state
+        An[:, 0, :] = -a[:, 1:]
+        Bn[:, 0] = 1.0
     Cn = b[:, 1:] - b[:, :1] * a[:, 1:]
     Dn = b[:, 0]
     q = Ak.shape[1]

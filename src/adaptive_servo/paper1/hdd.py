@@ -96,6 +96,7 @@ def discretize_with_delay(sys, Ts, Td):
     Returns a ``control.StateSpace`` with ``dt=Ts``.
     """
     sys = control.ss(sys)
+    Ts = positive("Ts", Ts)             # a Python float: python-control takes no float32 dt
     Phi, Gamma0, Gamma1 = delay_matrices(sys, Ts, Td)
     C, D = np.asarray(sys.C, float), np.asarray(sys.D, float)
     if Td == 0:
@@ -178,6 +179,8 @@ def controller(estimator_gains=paper.ESTIMATOR_GAINS, feedback_gains=paper.FEEDB
     a triple ``(Phi, Gamma0, Gamma1)`` of shapes (3, 3), (3, 1), (3, 1) uses those
     (for example :func:`blended_eq2`).
     """
+    Ka, Ts = positive("Ka", Ka), positive("Ts", Ts)       # Python floats (float32 too)
+    Td = in_range("Td", Td, 0.0, high=Ts, high_open=True)
     gains_l = finite_vector("estimator_gains", estimator_gains, 3)     # (l1, l2, l3)
     kx, kv = finite_vector("feedback_gains", feedback_gains, 2)
     if isinstance(estimator_model, str) and estimator_model == "derived":
