@@ -1,4 +1,5 @@
-"""Tally the fuzz campaign's outcomes (tests/fuzz_cases.py) into issue 16's table.
+"""Tally the fuzz campaign's outcomes (tests/fuzz_cases.py) into issue 24's table (calls and
+callables per category).
 
 Runs the same derandomised calls as tests/test_fuzz.py, but records every outcome
 instead of stopping at the first broken contract.  Usage:
@@ -17,14 +18,17 @@ sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "tests"))
 
 import fuzz_cases as fc                                        # noqa: E402
 
-ROWS = [("named", "ValueError/TypeError naming the argument"),
-        ("poor message", "ValueError/TypeError with a poor message"),
+ROWS = [("named", "ValueError / TypeError naming the argument"),
+        ("poor message", "poor message (does not name the argument as a word)"),
         ("another exception", "another exception"),
         ("silent non-finite", "silent NaN/inf"),
-        ("plausible value", "a plausible value for clearly invalid input"),
-        ("numeric string accepted", "numeric strings accepted as numbers"),
-        ("edge failed", "valid edge input that raised or returned NaN"),
-        ("edge ok", "valid edge input that worked")]
+        ("plausible value", "plausible value for invalid input"),
+        ("numeric string accepted", "numeric string accepted as a number"),
+        ("hang", f"hang (over {fc.LIMIT_S:g} s: no size limit)"),
+        ("edge failed", "valid edge case raised (or NaN)"),
+        ("edge ok", "valid call or edge case that worked")]
+BROKEN = ("poor message", "another exception", "silent non-finite", "plausible value",
+          "numeric string accepted", "hang", "edge failed")
 
 
 def main(details=False):
@@ -53,27 +57,24 @@ def main(details=False):
             examples[(qual, "another exception")].append(f"base: {e!r:.100}")
     seconds = time.perf_counter() - t0
     total = sum(tally.values())
-    print(f"{total} calls over {len(fc.SPEC)} functions in {seconds:.1f} s\n")
-    print("| outcome | calls |\n|---|---|")
+    print(f"{total} calls over {len(fc.SPEC)} callables in {seconds:.1f} s "
+          f"({len(fc.public_callables())} public callables, {len(fc.NOT_FUZZED)} with a "
+          f"reason not to fuzz)\n")
+    print("| category | calls | callables |\n|---|---|---|")
     for key, label in ROWS:
         extra = ""
         if key == "another exception" and kinds[key]:
-            extra = ": " + ", ".join(f"{k} {n}" for k, n in kinds[key].most_common())
-        if key == "silent non-finite":
-            n_fn = sum(1 for c in per_function.values() if c[key])
-            extra = f" ({n_fn} functions)"
-        print(f"| {label}{extra} | {tally[key]:,} |")
-    bad = [q for q, c in per_function.items()
-           if any(c[k] for k in ("poor message", "another exception", "silent non-finite",
-                                 "plausible value", "numeric string accepted", "edge failed"))]
-    print(f"\nfunctions failing at least one case: {len(bad)} of {len(fc.SPEC)}")
+            extra = " (" + ", ".join(f"{k} {n}" for k, n in kinds[key].most_common()) + ")"
+        n_fn = sum(1 for c in per_function.values() if c[key])
+        print(f"| {label}{extra} | {tally[key]:,} | {n_fn} |")
+    bad = [q for q, c in per_function.items() if any(c[k] for k in BROKEN)]
+    print(f"\ncallables with at least one case that is not a clean pass: {len(bad)} of "
+          f"{len(fc.SPEC)}")
     if details:
         for (qual, row), lines in sorted(examples.items()):
             print(f"\n{qual} [{row}] x{len(lines)}")
             for line in sorted(set(lines))[:6]:
                 print("   ", line)
-
-
 
 
 def gaps():
@@ -82,8 +83,7 @@ def gaps():
     for qual in sorted(fc.SPEC):
         def record(param, value, edge, qual=qual):
             row, _ = fc.classify(qual, param, value, edge)
-            if row in ("another exception", "silent non-finite", "plausible value",
-                       "numeric string accepted", "edge failed"):
+            if row in BROKEN and row != "poor message":
                 found.setdefault(qual, {}).setdefault(param, set()).add(row)
         fc.drive(qual, record)
     for qual, params in found.items():

@@ -30,23 +30,23 @@ def robj(name):
 
 # f_hz is any grid fleet.evaluate takes (its kind there is "arr": a negative frequency
 # is the conjugate response, not an error)
-FLEET = dict(pop="opaque", n="count", seed="count", chunk="count", f_hz="arr",
+FLEET = dict(pop="pop", n="count", seed="seed", chunk="count", f_hz="grid",
              client="opaque", progress="flag")
 
 RARE = {
     # rare
     "rare.widened": _spec(lambda: dict(pop=robj("pop")),
-                          dict(pop="opaque", factor="pos", alpha="frac")),
+                          dict(pop="pop", factor="pos", alpha="frac")),
     "rare.cross_entropy_fit": _spec(lambda: dict(x=robj("x"), w=robj("w"), fail=robj("fail"),
                                                  floor_sd=[0.015, 0.015]),
                                     dict(x="arr", w="parr", fail="arr", floor_sd="parr")),
     "rare.rate_estimate": _spec(lambda: dict(w=robj("w"), fail=robj("fail"), alpha=0.2),
                            dict(w="parr", fail="arr", alpha="pos", z="pos")),
     "rare.paper1_strategies": _spec(lambda: dict(plants=obj("plants"), controller=obj("ctrl")),
-                                    dict(plants="opaque", controller="sys2"), cost=2),
+                                    dict(plants="plants", controller="sys2"), cost=2),
     "rare.failures": _spec(lambda: dict(pop=robj("pop"), x=robj("x2"), f_hz=robj("grid"),
                                         controller=obj("ctrl")),
-                           dict(pop="opaque", x="arr", f_hz="arr", controller="sys2",
+                           dict(pop="pop", x="arr", f_hz="arr", controller="sys2",
                                 gm_min_db="nonneg", pm_min_deg="nonneg", chunk="count"),
                            cost=2),
     "rare.proposal_from_pilot": _spec(lambda: dict(pilot=robj("pilot"), x=robj("x"),
@@ -61,15 +61,16 @@ RARE = {
     "scale.chunk_flags": _spec(lambda: dict(pop=robj("pop"), size=2,
                                             seed_seq=np.random.SeedSequence(0),
                                             f_hz=robj("grid")),
-                               dict(pop="opaque", size="count", seed_seq="opaque",
+                               dict(pop="pop", size="count", seed_seq="opaque",
                                     f_hz="arr"), cost=2),
     "scale.flags": _spec(lambda: dict(pop=robj("pop"), n=2, chunk=2, f_hz=robj("grid")),
                          dict(FLEET), cost=2),
     "scale.counts": _spec(lambda: dict(pop=robj("pop"), n=2, chunk=2, f_hz=robj("grid")),
                           dict(FLEET, on_chunk="opaque"), cost=2),
-    # bad counts only: each is rejected before a cluster would start
+    # bad values only (no valid call: it needs the [scale] extra): each is rejected
+    # before a cluster would start
     "scale.local_client": _spec(lambda: dict(workers=1, processes=False),
-                                dict(workers="count", processes="flag")),
+                                dict(workers="count", processes="flag")) | {"valid": False},
 }
 
 NOT_FUZZED_RARE = {

@@ -181,7 +181,7 @@ def test_warning_when_mu_exceeds_theorem_bound(tones_signal):
     (lambda: est.lms(np.ones(10), 1e-5, lam0=1.5), "lam0 must lie in \\[-1, 1\\]"),
     (lambda: est.lms(np.array([1.0, np.nan, 2.0]), 1e-5), "x must contain only finite"),
     (lambda: est.lms(np.ones((2, 2, 2)), 1e-5), "x must have ndim"),
-    (lambda: est.lms(np.ones(10), 1e-5, every=0), "every must be an integer >= 1"),
+    (lambda: est.lms(np.ones(10), 1e-5, every=0), r"every must be an integer in \[1, 100000000\]"),
     (lambda: est.bandpass(7800, 1.0, TS), "r must lie in \\(0, 1\\)"),
     (lambda: est.bandpass(7800, 0.0, TS), "r must lie in \\(0, 1\\)"),
     (lambda: est.bandpass(12000, 0.6, TS), "fc_hz must lie in"),

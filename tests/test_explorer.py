@@ -87,7 +87,7 @@ def test_bad_shapes_and_limits_are_named():
     with pytest.raises(ValueError, match=r"panels\[0\].xlim must be an increasing"):
         explorer("e", [Slider("s", (1,))],
                  [Panel((Curve(x, x),), "x", "y", (0, 1), (0, 1), xlog=True)], readout=["a"])
-    with pytest.raises(ValueError, match="start must lie in"):
+    with pytest.raises(ValueError, match=r"start must be an integer in \[0, 1\]"):
         Slider("s", (1, 2), start=2)
 
 

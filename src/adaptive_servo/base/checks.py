@@ -12,8 +12,13 @@ import numpy as np
 __all__ = [
     "StepSizeWarning", "finite", "positive", "positive_array", "in_range",
     "below_nyquist", "finite_array", "count", "finite_complex", "complex_array",
-    "system", "filter_pair", "finite_vector", "notch_list", "instance", "check_modes"
+    "system", "filter_pair", "finite_vector", "notch_list", "instance", "check_modes",
+    "MAX_SIZE", "flag", "generator", "text"
 ]
+
+MAX_SIZE = 10**8
+"""The largest count of samples, points or iterations a call takes (10^8 float64 are
+800 MB): a larger one is a ValueError, not a MemoryError or an hour of work."""
 
 
 class StepSizeWarning(UserWarning):
@@ -101,6 +106,8 @@ def _numeric_array(name, values, dtype, ndim, check_finite):
 def count(name, value, low=0, *, high=None):
     """An integer in [low, high] (high None: no upper end); 2.5, inf or "3" are errors,
     not silently truncated."""
+    if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf":
+        value = value.item()               # a 0-d array holds one number: take it
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer, float,
                                                                       np.floating)):
         raise TypeError(f"{name} must be an integer, got {value!r}")
@@ -111,6 +118,30 @@ def count(name, value, low=0, *, high=None):
     if n < low or (high is not None and n > high):
         raise ValueError(f"{name} must be an integer {span}, got {value!r}")
     return n
+
+
+def flag(name, value):
+    """``value`` as a bool if it is one (``bool`` or ``numpy.bool_``): 0, 1, None or a
+    string such as 'no' is a TypeError, never truth-tested."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"{name} must be True or False, got {value!r:.60}")
+    return bool(value)
+
+
+def generator(name, rng):
+    """A ``numpy.random.Generator`` (a seed or a legacy RandomState is a TypeError:
+    make one with ``numpy.random.default_rng(seed)``)."""
+    if not isinstance(rng, np.random.Generator):
+        raise TypeError(f"{name} must be a numpy.random.Generator (numpy.random."
+                        f"default_rng(seed)), got {type(rng).__name__}")
+    return rng
+
+
+def text(name, value):
+    """A string (a label, a name, a source)."""
+    if not isinstance(value, str):
+        raise TypeError(f"{name} must be a string, got {value!r:.60}")
+    return value
 
 
 def finite_complex(name, value, *, nonzero=False):

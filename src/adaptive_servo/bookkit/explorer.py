@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 from matplotlib import ticker
 
-from ..base.checks import finite_array
+from ..base.checks import count, finite_array, finite_vector, flag, instance, positive, text
 
 __all__ = [
     "GAP", "COLOURS", "FONT_PX", "Slider", "Curve", "Panel", "Explorer", "explorer"
@@ -51,13 +51,19 @@ class Slider:
     start: int = 0
 
     def __post_init__(self):
-        values = tuple(self.values)
+        text("label", self.label)
+        values = _sequence("values", self.values)
         if not values:
             raise ValueError(f"Slider {self.label!r}: values must not be empty")
         object.__setattr__(self, "values", values)
-        if not 0 <= int(self.start) < len(values):
-            raise ValueError(f"Slider {self.label!r}: start must lie in [0, {len(values) - 1}], "
-                             f"got {self.start!r}")
+        count("start", self.start, 0, high=len(values) - 1)
+
+
+def _sequence(name, value):
+    """``value`` as a tuple (a list, tuple or array; a string or a scalar is refused)."""
+    if isinstance(value, (str, bytes)) or not hasattr(value, "__iter__"):
+        raise TypeError(f"{name} must be a sequence, got {value!r:.60}")
+    return tuple(value)
 
 
 @dataclass(frozen=True)
@@ -71,6 +77,15 @@ class Curve:
     dash: str = ""
     width: float = 2.0
     marker: bool = False
+
+    def __post_init__(self):
+        for name in ("x", "y"):             # NaN is a gap in the line
+            if finite_array(name, getattr(self, name), check_finite=False).ndim == 0:
+                raise ValueError(f"{name} must be an array (n,) or (*grid, n), got "
+                                 f"{getattr(self, name)!r:.60}")
+        text("label", self.label)
+        positive("width", self.width)
+        flag("marker", self.marker)
 
 
 @dataclass(frozen=True)
@@ -87,6 +102,20 @@ class Panel:
     height: int = 230
     width: int = None
     legend: str = "upper right"
+
+    def __post_init__(self):
+        for i, c in enumerate(_sequence("curves", self.curves)):
+            instance(f"curves[{i}]", c, Curve)
+        text("xlabel", self.xlabel), text("ylabel", self.ylabel)
+        for name in ("xlim", "ylim"):
+            lo, hi = finite_vector(name, getattr(self, name), 2)
+            if not lo < hi:
+                raise ValueError(f"{name} must be (low, high) with low < high, got "
+                                 f"{getattr(self, name)!r}")
+        flag("xlog", self.xlog), flag("ylog", self.ylog)
+        count("height", self.height, 1, high=10**4)
+        if self.width is not None:
+            count("width", self.width, 1, high=10**4)
 
 
 @dataclass(frozen=True)
@@ -295,10 +324,15 @@ def explorer(name, sliders, panels, *, readout, width=680, columns=1):
     ``columns`` > 1 puts that many panels side by side (a panel's ``width`` sets its
     plot area, the rest share what is left).
     """
-    if not re.fullmatch(r"[A-Za-z][\w-]*", str(name)):
+    if not re.fullmatch(r"[A-Za-z][\w-]*", text("name", name)):
         raise ValueError(f"name must start with a letter and hold only letters, digits, "
                          f"'_' or '-', got {name!r}")
-    sliders, panels = list(sliders), list(panels)
+    sliders, panels = _sequence("sliders", sliders), _sequence("panels", panels)
+    for i, s in enumerate(sliders):
+        instance(f"sliders[{i}]", s, Slider)
+    for i, p in enumerate(panels):
+        instance(f"panels[{i}]", p, Panel)
+    width = count("width", width, 100, high=10**4)
     if not sliders or not panels:
         raise ValueError(f"need at least one slider and one panel, got {len(sliders)} and "
                          f"{len(panels)}")
@@ -309,9 +343,7 @@ def explorer(name, sliders, panels, *, readout, width=680, columns=1):
         raise ValueError(f"readout must hold one string per grid point ({states}), "
                          f"got {len(readout)}")
     start = int(np.ravel_multi_index([s.start for s in sliders], grid))
-    columns = int(columns)
-    if not 1 <= columns <= len(panels):
-        raise ValueError(f"columns must lie in [1, {len(panels)}], got {columns}")
+    columns = count("columns", columns, 1, high=len(panels))
     body, spec_curves, top = [], [], _MARGIN["top"]
     for r0 in range(0, len(panels), columns):
         row = panels[r0:r0 + columns]

@@ -22,7 +22,7 @@ from ..paper1 import estimator, experiment, hdd, notch, theorem
 from .. import fxlms
 from ..core import lti, margins, population
 from ..base import paper
-from ..base.checks import StepSizeWarning
+from ..base.checks import StepSizeWarning, count, finite_array
 from .explorer import Curve, Panel, Slider, explorer
 
 __all__ = [
@@ -59,6 +59,15 @@ def _crossover(f_hz, L):
     return float(fc[0]), float(pm[0])
 
 
+def _axis(name, values, low=-np.inf, high=np.inf):
+    """A slider's grid: a nonempty finite 1-D array strictly inside (low, high)."""
+    v = finite_array(name, values, ndim=1)
+    if v.size == 0 or np.any(v <= low) or np.any(v >= high):
+        raise ValueError(f"{name} must be a nonempty grid of values in ({low:g}, {high:g}), "
+                         f"got {values!r:.60}")
+    return v
+
+
 def notch_explorer(xis=(0.05, 0.1, 0.15, 0.2, 0.3, 0.4, 0.5, 0.7),
                    depths_db=(-6.0, -10.0, -20.0, -30.0, -40.0), n=260):
     """Both notches of paper 1 (centred on the model's modes) with one xi and depth.
@@ -68,6 +77,8 @@ def notch_explorer(xis=(0.05, 0.1, 0.15, 0.2, 0.3, 0.4, 0.5, 0.7),
     L = C N P is the notch-free loop times the notches' response (exact); the margins
     come from L on a 0.1 Hz grid around the crossover.
     """
+    xis, depths_db = _axis("xis", xis, 0.0, np.inf), _axis("depths_db", depths_db, -np.inf, 0.0)
+    n = count("n", n, 2, high=10**5)
     loop = hdd.paper_loop()
     f_hz = np.geomspace(100.0, 0.5 / loop.Ts * 0.999, n)
     f_fine = np.arange(300.0, 3000.0, 0.1)
@@ -119,6 +130,8 @@ def mode_explorer(f1_hz=tuple(np.arange(6200.0, 8601.0, 300.0)),
     All settings at once as a modal population (``population``) with paper 1's
     controller; the peak is read on a 2 Hz grid around the mode.
     """
+    f1_hz = _axis("f1_hz", f1_hz, 0.0, 0.5 / paper.TS)
+    dampings, n = _axis("dampings", dampings, 0.0, 1.0), count("n", n, 2, high=10**5)
     loop0 = hdd.paper_loop()
     Ts, ctrl = loop0.Ts, loop0.controller
     f1, z1 = (a.ravel() for a in np.meshgrid(f1_hz, dampings, indexing="ij"))
@@ -164,6 +177,8 @@ def lms_explorer(fractions=(0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 3.
                  n=20000, seed=0, *, points=500):
     """LMS (31) on the band-passed PES of paper 1's mode-1 experiment (with the book's
     noise), for step sizes given as fractions of Theorem 1's 1/gamma (38)."""
+    fractions = _axis("fractions", fractions, 0.0, np.inf)
+    points = count("points", points, 1, high=10**5)
     run = experiment.simulate(experiment.MODE1, n=n, seed=seed)
     x = run.x
     limit = estimator.theorem1_step_limit(x)
@@ -210,6 +225,9 @@ def fxlms_explorer(angles_deg=tuple(np.arange(-170.0, 171.0, 10.0)),
     """FXLMS on paper 2's plant at 48 Hz with a model placing P = e^{j angle} (abs(P) = 1):
     the point on the P-plane with the regions of (19) and (26), and the error norm of a
     run from abs(eps(0)) = 1 (adaptation from sample 100, the filters in steady state)."""
+    angles_deg, mu_v2 = _axis("angles_deg", angles_deg), _axis("mu_v2", mu_v2, 0.0, np.inf)
+    n = count("n", n, 2, high=10**6)
+    every = count("every", every, 1, high=n)
     T, F = 1.0 / paper.FX_SAMPLING_HZ, paper.FX_DISTURBANCE_HZ
     Gu, Gd = fxlms.plant()
     W = np.array(fxlms.ideal_compensator(Gu, Gd, F))

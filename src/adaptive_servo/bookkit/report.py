@@ -21,7 +21,7 @@ import pathlib
 
 import numpy as np
 
-from ..base.checks import finite, in_range
+from ..base.checks import finite, flag, in_range, text
 
 try:                             # myst-nb comes with the book toolchain ([book] extra)
     from myst_nb import glue as myst_glue
@@ -104,6 +104,7 @@ class Comparison:
                              f"that the row rests on), got {self.chosen!r} "
                              f"(row {self.quantity!r})")
         finite("printed", self.printed)
+        flag("relative", self.relative)
         _real("ours", self.ours)              # NaN or inf allowed: a failed result fails its row
         in_range("tol", self.tol, 0.0, high=np.inf)
 
@@ -140,6 +141,8 @@ class NotChecked:
     why: str
 
     def __post_init__(self):
+        for name in ("item", "source", "why"):
+            text(name, getattr(self, name))
         if not self.why.strip():
             raise ValueError(f"NotChecked {self.item!r}: why must say why, got {self.why!r}")
 
@@ -165,6 +168,11 @@ class Finding:
     why: str = ""
 
     def __post_init__(self):
+        text("statement", self.statement), text("source", self.source)
+        _real("value", self.value)           # NaN allowed: a failed result fails its row
+        for name in ("low", "high"):         # None: no bound on that side
+            if getattr(self, name) is not None:
+                finite(name, getattr(self, name))
         if self.low is None and self.high is None:
             raise ValueError(f"Finding {self.statement!r}: give low, high or both")
         if self.low is not None and self.high is not None and not self.low <= self.high:
@@ -211,6 +219,9 @@ class Table:
     """
 
     def __init__(self, columns, rows, caption=None):
+        for name, v in (("columns", columns), ("rows", rows)):
+            if isinstance(v, (str, bytes)) or not hasattr(v, "__iter__"):
+                raise TypeError(f"{name} must be a sequence, got {v!r:.60}")
         self.columns = [str(c) for c in columns]
         self.rows = [[str(c) for c in row] for row in rows]
         self.caption = caption
@@ -300,11 +311,18 @@ def comparison_table(rows):
     return tables[0] if len(tables) == 1 else Tables(tables)
 
 
+def _not_a_table(i, value):
+    raise TypeError(f"tables[{i}] must be a report.Table, got {type(value).__name__}")
+
+
 class Tables:
     """Several tables shown one after the other."""
 
     def __init__(self, tables):
-        self.tables = list(tables)
+        if isinstance(tables, (str, bytes)) or not hasattr(tables, "__iter__"):
+            raise TypeError(f"tables must be a sequence of report.Table, got {tables!r:.60}")
+        self.tables = [t if isinstance(t, Table) else _not_a_table(i, t)
+                       for i, t in enumerate(tables)]
 
     def _repr_html_(self):
         return "".join(t._repr_html_() for t in self.tables)

@@ -47,8 +47,8 @@ class Margins:
     phase_crossovers_hz: tuple = ()
 
 
-def _grid(L, f_min_hz):
-    Ts = system("loop", L)
+def _grid(L, f_min_hz, name="L"):
+    Ts = system(name, L)
     f_lo = below_nyquist("f_min_hz", f_min_hz, Ts)
     f = np.geomspace(f_lo, 0.5 / Ts * (1 - 1e-6), GRID_POINTS)
     return Ts, f, response_hz(L, f)
@@ -102,23 +102,26 @@ def margins(L, f_min_hz=10.0):
 
 def crossover_hz(loop, f_min_hz=10.0):
     """Lowest gain-crossover frequency of L: first f where abs(L) falls through 1."""
+    system("loop", loop)                # named as the caller wrote it
     return margins(loop, f_min_hz).crossover_hz
 
 
 def phase_margin_deg(loop, f_min_hz=10.0):
     """Phase margin: angle of -L at the (lowest) gain crossover, in degrees."""
+    system("loop", loop)                # named as the caller wrote it
     return margins(loop, f_min_hz).phase_margin_deg
 
 
 def phase_crossovers_hz(loop, f_min_hz=10.0):
     """Frequencies where the angle of L passes through -180 deg (L real and negative),
     Nyquist included when L is negative there."""
-    Ts, f, Lf = _grid(loop, f_min_hz)
+    Ts, f, Lf = _grid(loop, f_min_hz, "loop")
     return _phase_crossings(loop, Ts, f, Lf)
 
 
 def gain_crossovers_hz(loop, f_min_hz=10.0):
     """Every frequency where abs(L) passes through 1, in either direction."""
+    system("loop", loop)                # named as the caller wrote it
     return np.array(margins(loop, f_min_hz).gain_crossovers_hz)
 
 
@@ -129,6 +132,7 @@ def gain_margin_db(loop, f_min_hz=10.0):
     Paper 1's loop (3)/(4) also crosses -180 deg below crossover (integral action of the
     bias estimate); that lower, gain-reduction margin is not what this function returns.
     """
+    system("loop", loop)                # named as the caller wrote it
     return margins(loop, f_min_hz).gain_margin_db
 
 

@@ -17,7 +17,8 @@ import control
 import numpy as np
 
 from ..kernels.fleet import plant_rows
-from ..base.checks import finite_array, in_range, instance, positive, system
+from ..base.checks import (MAX_SIZE, complex_array, count, finite_array, in_range, instance,
+                           positive, system)
 from .lti import ss_arrays
 
 __all__ = ["ModalPlants", "from_modal_sum", "from_product", "response", "state_space",
@@ -42,6 +43,10 @@ class ModalPlants:
     Td: float = 0.0
 
     def __post_init__(self):
+        for name in ("rigid", "integrator"):
+            finite_array(name, getattr(self, name))
+        for name in ("poles", "residues"):
+            complex_array(name, getattr(self, name))
         n = np.shape(self.rigid)[0] if np.ndim(self.rigid) == 1 else -1
         if n < 1 or np.shape(self.integrator) != (n,) or np.shape(self.poles) != np.shape(self.residues) \
                 or np.ndim(self.poles) != 2 or np.shape(self.poles)[0] != n:
@@ -58,12 +63,12 @@ class ModalPlants:
 
     def subset(self, n):
         """The first ``n`` drives."""
-        n = int(in_range("n", n, 1, high=len(self)))
-        return self.rows(0, n)
+        return self.rows(0, count("n", n, 1, high=len(self)))
 
     def rows(self, start, stop):
         """Drives ``start`` to ``stop - 1`` (a chunk of the population)."""
-        sl = slice(int(start), int(stop))
+        start = count("start", start, 0, high=len(self) - 1)
+        sl = slice(start, count("stop", stop, start + 1, high=MAX_SIZE))   # may pass the end
         return ModalPlants(self.rigid[sl], self.integrator[sl], self.poles[sl],
                            self.residues[sl], self.Ts, self.Td)
 
@@ -226,6 +231,7 @@ def state_space(plants):
 
 def check_controller(controller, Ts):
     """A control system must be discrete at the plants' sampling period."""
+    Ts = positive("Ts", Ts)
     if isinstance(controller, (control.StateSpace, control.TransferFunction)):
         dt = system("controller", controller)
         if not np.isclose(dt, Ts, rtol=1e-9, atol=0.0):
@@ -257,6 +263,8 @@ def _controller_arrays(controller, n):
 def series_with_filters(controller, b, a, *, n):
     """The controller followed by one filter (b, a) per drive (shape (drives, order + 1)),
     as batched (A, B, C, D): the controller and notches of a whole fleet."""
+    n = count("n", n, 1, high=MAX_SIZE)
+    b, a = finite_array("b", b, ndim=(1, 2)), finite_array("a", a, ndim=(1, 2))
     Ak, Bk, Ck, Dk = _controller_arrays(controller, n)
     b = np.broadcast_to(finite_array("b", b), (n, np.shape(b)[-1])).astype(float)
     a = np.broadcast_to(finite_array("a", a), (n, np.shape(a)[-1])).astype(float)

@@ -9,14 +9,18 @@ from .models import omega_T
 __all__ = ["fit_fir", "fit_iir", "relative_rms", "fit_candidates"]
 
 
+MAX_ORDER = 1000          # coefficients of a fitted filter
+MAX_ITERATIONS = 10**4    # re-weightings of an IIR fit
+
+
 def fit_fir(f_hz, H, order, *, Ts):
     """Least-squares FIR h_0..h_order with sum h_m e^{-j m w T} ~ H(f) (complex LS)."""
     wT = omega_T(f_hz, Ts)
     H = complex_array("H", H)
     try:
-        order = count("order", order)
+        order = count("order", order, high=MAX_ORDER)
     except ValueError:
-        raise ValueError(f"order must be >= 0 (an integer), got {order!r}") from None
+        raise ValueError(f"order must be an integer in [0, {MAX_ORDER}], got {order!r}") from None
     if np.shape(H) != np.shape(wT):
         raise ValueError(f"H must have the shape of f_hz {np.shape(wT)}, got {np.shape(H)}")
     E = np.exp(-1j * np.outer(wT, np.arange(order + 1)))
@@ -35,15 +39,16 @@ def fit_iir(f_hz, H, nb, *, na, Ts, iterations=10):
     wT = omega_T(f_hz, Ts)
     H = complex_array("H", H)
     try:
-        nb, na = count("nb", nb), count("na", na)
+        nb, na = count("nb", nb, high=MAX_ORDER), count("na", na, high=MAX_ORDER)
     except ValueError:
-        raise ValueError(f"nb and na must be integers >= 0, got nb={nb!r}, na={na!r}") from None
+        raise ValueError(f"nb and na must be integers in [0, {MAX_ORDER}], got nb={nb!r}, "
+                         f"na={na!r}") from None
     if H.shape != np.shape(wT):
         raise ValueError(f"H must have the shape of f_hz {np.shape(wT)}, got {H.shape}")
     Eb = np.exp(-1j * np.outer(wT, np.arange(nb + 1)))
     Ea = np.exp(-1j * np.outer(wT, np.arange(1, na + 1)))
     weight = np.ones_like(wT)
-    for _ in range(count("iterations", iterations, 1)):
+    for _ in range(count("iterations", iterations, 1, high=MAX_ITERATIONS)):
         M = np.hstack([Eb, -H[:, None] * Ea]) * weight[:, None]
         rhs = H * weight
         sol, *_ = np.linalg.lstsq(np.vstack([M.real, M.imag]),

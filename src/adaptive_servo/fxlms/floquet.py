@@ -146,11 +146,12 @@ def _scan_grid(lo, hi, points_per_decade, iterations):
     if hi <= lo:
         raise ValueError(f"hi must exceed lo, got lo={lo:g}, hi={hi:g}")
     try:
-        points_per_decade = count("points_per_decade", points_per_decade, 1)
+        points_per_decade = count("points_per_decade", points_per_decade, 1, high=10**4)
     except (TypeError, ValueError):
-        raise ValueError(f"points_per_decade must be an integer >= 1, got {points_per_decade!r}") from None
+        raise ValueError(f"points_per_decade must be an integer in [1, 10000], got "
+                         f"{points_per_decade!r}") from None
     grid = np.geomspace(lo, hi, max(2, int(np.ceil(np.log10(hi / lo) * points_per_decade)) + 1))
-    return grid, count("iterations", iterations, 1)
+    return grid, count("iterations", iterations, 1, high=1000)      # bisection steps
 
 
 def _first_unstable(unstable, lo, hi, points_per_decade, iterations):

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import signal
 
-from ..base.checks import StepSizeWarning, count, finite_array, positive
+from ..base.checks import MAX_SIZE, StepSizeWarning, count, finite_array, positive
 from ..core.lti import response_hz, shared_dt
 from .floquet import floquet_radii
 from .models import ideal_compensator, model_for_ratio, ratio_model
@@ -51,9 +51,9 @@ def convergence_map(Gu, Gd, f_hz, *, phases_deg, mu_v2, magnitude=1.0, seeds=8,
     """
     phases = finite_array("phases_deg", phases_deg, ndim=1)
     mus = finite_array("mu_v2", mu_v2, ndim=1)
-    if np.any(mus <= 0):
-        raise ValueError("mu_v2 must contain only step sizes > 0")
-    seeds, n = count("seeds", seeds, 1), count("n", n, 1)
+    if mus.size == 0 or np.any(mus <= 0):
+        raise ValueError(f"mu_v2 must hold step sizes > 0 (at least one), got {mu_v2!r:.60}")
+    seeds, n = count("seeds", seeds, 1, high=10**6), count("n", n, 1, high=MAX_SIZE)
     start, magnitude = count("start", start, 0, high=n - 1), positive("magnitude", magnitude)
     Ts = shared_dt(Gu=Gu, Gd=Gd)
     normalised = check_flag("normalised", normalised)

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from ..base.checks import below_nyquist, count, finite, positive
+from ..base.checks import MAX_SIZE, below_nyquist, count, finite, positive
 from .models import omega_T
 
 __all__ = ["tone", "chirp"]
@@ -12,7 +12,7 @@ def tone(f_hz, Ts, n, *, phase=0.0, amplitude=1.0):
     """Harmonic disturbance d(k) = amplitude cos(2 pi f k Ts + phase)."""
     f_hz = finite("f_hz", f_hz)                  # one tone: a scalar frequency
     omega_T(f_hz, Ts)
-    n, phase, amplitude = count("n", n, 1), finite("phase", phase), positive("amplitude", amplitude)
+    n, phase, amplitude = count("n", n, 1, high=MAX_SIZE), finite("phase", phase), positive("amplitude", amplitude)
     return amplitude * np.cos(2 * np.pi * f_hz * Ts * np.arange(n) + phase)
 
 

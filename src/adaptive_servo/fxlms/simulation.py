@@ -147,7 +147,7 @@ def simulate(Gu, Gd, d, *, v, mu, w_init=(0.0, 0.0), w_true=(0.0, 0.0), start=0,
     normalised, keep = check_flag("normalised", normalised), check_flag("keep", keep)
     shared_dt(Gu=Gu, Gd=Gd)
     update_first = check_timing(Gu, update_first)
-    every, start = count("every", every, 1), count("start", start, 0, high=max(n - 1, 0))
+    every, start = count("every", every, 1, high=max(n, 1)), count("start", start, 0, high=max(n - 1, 0))
     # (21): with a perfect model (P = 1) the mean converges only for mu V^2 < 2, and the
     # normalised update (28) only for mu < 2 (29 with X = 1, doubled); beyond, no bound holds.
     V2 = np.max(v2 * v2, axis=1)[sig]

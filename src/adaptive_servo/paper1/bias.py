@@ -17,7 +17,8 @@ from scipy.optimize import brentq
 from . import estimator, experiment, hdd
 from ..base import cache
 from ..core import lti
-from ..base.checks import below_nyquist, count, finite, finite_array, in_range, instance, positive
+from ..base.checks import (below_nyquist, count, finite, finite_array, finite_vector, flag,
+                           in_range, instance, positive)
 from .experiment import PES_COUNTS_PER_UNIT, Run, predicted_lambda_star
 
 __all__ = [
@@ -83,7 +84,7 @@ def estimate_curve_hz(scenario, mode_index, modes_hz, *, noise=True):
     """Expected estimate (22) of lambda* (21) for each true position in ``modes_hz`` of
     mode ``mode_index`` (damping and the other mode as in ``scenario``) [Hz]."""
     mode_index = _mode_index(_scenario(scenario), mode_index)
-    modes_hz = finite_array("modes_hz", modes_hz, ndim=1)
+    modes_hz, noise = finite_array("modes_hz", modes_hz, ndim=1), flag("noise", noise)
     out = []
     for f_hz in modes_hz:
         modes = list(scenario.modes)
@@ -168,8 +169,9 @@ def expected_autocorrelation(scenario, lags=2, amplitude=1.0, *, noise=True, gri
     their RMS values, as :func:`~adaptive_servo.paper1.experiment.noise_to_pes` draws them.
     """
     _scenario(scenario)
-    lags = np.arange(count("lags", lags) + 1)
-    amplitude, grid = in_range("amplitude", amplitude, 0.0, high=np.inf), count("grid", grid, 16)
+    lags = np.arange(count("lags", lags, high=10**6) + 1)
+    amplitude = in_range("amplitude", amplitude, 0.0, high=np.inf)
+    grid, noise = count("grid", grid, 16, high=10**7), flag("noise", noise)
     return _autocorrelation(scenario, lags, amplitude, _fixed_parts(scenario, noise, grid))
 
 
@@ -242,7 +244,8 @@ def mode_for_lambda_star(lam, scenario, mode_index, *, damping=None, noise=True,
     tones = np.asarray(scenario.tones_hz, float)
     if bracket_hz is None:
         bracket_hz = (0.85 * tones.min(), min(1.15 * tones.max(), 0.49 / scenario.Ts))
-    lo, hi = (below_nyquist(f"bracket_hz[{i}]", f, scenario.Ts) for i, f in enumerate(bracket_hz))
+    lo, hi = (below_nyquist(f"bracket_hz[{i}]", f, scenario.Ts)
+              for i, f in enumerate(finite_vector("bracket_hz", bracket_hz, 2)))
     if not lo < hi:
         raise ValueError(f"bracket_hz must be increasing, got {bracket_hz!r}")
 

@@ -15,8 +15,8 @@ import numpy as np
 
 from ..base import cache
 from ..kernels.lms import lms_rows
-from ..base.checks import (StepSizeWarning, below_nyquist, count, finite_array, in_range,
-                      positive, positive_array)
+from ..base.checks import (MAX_SIZE, StepSizeWarning, below_nyquist, count, finite_array,
+                           in_range, positive, positive_array)
 
 __all__ = [
     "excitation", "bandpass_gain", "bandpass", "fir_filter", "fir_output",
@@ -52,7 +52,7 @@ def excitation(tones_hz, Ts, n, *, amplitude=1.0, phases=None):
     tones = np.atleast_1d(finite_array("tones_hz", tones_hz, ndim=1))
     for i, f in enumerate(tones):
         below_nyquist(f"tones_hz[{i}]", f, Ts)
-    n = count("n", n, 1)
+    n = count("n", n, 1, high=MAX_SIZE)
     phases = np.zeros_like(tones) if phases is None else finite_array("phases", phases, ndim=1)
     if phases.shape != tones.shape:
         raise ValueError(f"phases must have the shape of tones_hz {tones.shape}, got {phases.shape}")
@@ -252,7 +252,7 @@ def lms(x, mu, lam0=0.0, *, every=1, final_only=False, out=None):
         raise TypeError(f"mu must be one real number, got {mu!r:.60}")
     mu = positive("mu", mu)
     lam0 = in_range("lam0", lam0, -1.0, high=1.0)
-    every = count("every", every, 1)
+    every = count("every", every, 1, high=MAX_SIZE)     # every > n: an empty record
     if not isinstance(final_only, (bool, np.bool_)):
         raise TypeError(f"final_only must be True or False, got {final_only!r:.60}")
     if out is not None and final_only:

@@ -307,7 +307,7 @@ def fit_gain_and_delay(target_crossover_hz, target_pm_deg, modes=DEFAULT_MODES,
     g_lo, g_hi = (positive(f"gain_range[{i}]", g) for i, g in enumerate(gain_range))
     d_lo, d_hi = (finite(f"delay_range[{i}]", d) for i, d in enumerate(delay_range))
     gain, delay = 1.0, 0.0
-    for _ in range(count("iterations", iterations, 1)):
+    for _ in range(count("iterations", iterations, 1, high=100)):
         gain = brentq(lambda k: crossover_hz(perturbed_loop(k, delay, modes))
                       - target_crossover_hz, g_lo, g_hi, xtol=1e-14)
         delay = brentq(lambda d: phase_margin_deg(perturbed_loop(gain, d, modes))
@@ -355,7 +355,7 @@ def peak_gain_db(loop, f_lo_hz, f_hi_hz, *, n=2000):
     f_hi_hz = below_nyquist("f_hi_hz", f_hi_hz, loop.dt)
     if f_hi_hz <= f_lo_hz:
         raise ValueError(f"f_hi_hz must exceed f_lo_hz, got [{f_lo_hz:g}, {f_hi_hz:g}]")
-    f = np.linspace(f_lo_hz, f_hi_hz, count("n", n, 2))
+    f = np.linspace(f_lo_hz, f_hi_hz, count("n", n, 2, high=10**6))
     g = 20 * np.log10(np.abs(response_hz(loop, f)))
     i = int(np.argmax(g))
     return float(g[i]), float(f[i])

@@ -8,7 +8,7 @@ form ``scipy.signal.lfilter``/``freqz`` take.  The depth is given in dB
 import numpy as np
 import control
 
-from ..base.checks import below_nyquist, finite, finite_array, in_range, positive
+from ..base.checks import below_nyquist, count, finite, finite_array, in_range, positive
 from ..core.lti import filter_response
 
 __all__ = [
@@ -112,7 +112,7 @@ def phase_loss_deg(b, a, f_hz, *, Ts):
 
 def width_hz(b, a, Ts, *, level_db=-3.0, n=20001):
     """Width of the band where the notch gain is below ``level_db`` [Hz]."""
-    level_db = finite("level_db", level_db)
+    level_db, n = finite("level_db", level_db), count("n", n, 2, high=10**7)
     f = np.linspace(0.0, 0.5 / positive("Ts", Ts), n)
     below = 20 * np.log10(np.abs(filter_response(b, a, f, Ts=Ts))) < level_db
     if not below.any():

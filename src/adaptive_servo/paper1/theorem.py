@@ -273,7 +273,8 @@ def ultimate_error(x, mu, lam_star=None, *, lam0=0.0, every=1):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", StepSizeWarning)
         with np.errstate(over="ignore", invalid="ignore"):
-            traj = np.atleast_2d(lms(rows, mu, lam0, every=count("every", every, 1)))
+            traj = np.atleast_2d(lms(rows, mu, lam0, every=count("every", every, 1,
+                                                                   high=rows.shape[-1])))
             err = np.abs(traj[:, traj.shape[1] // 2:] - lam_star[:, None]).max(axis=1)
     err = np.where(np.isfinite(err), err, np.inf)
     return err if x.ndim == 2 else float(err[0])

@@ -21,7 +21,7 @@ def fft_peak_track(x, Ts, n_fft, *, hop, f_lo_hz, f_hi_hz):
     if n_fft > x.size:
         raise ValueError(f"n_fft must be an integer in [8, {x.size}] (the record), "
                          f"got {n_fft!r}")
-    hop = count("hop", hop, 1)
+    hop = count("hop", hop, 1, high=x.size)
     nyquist = 0.5 / positive("Ts", Ts)
     f_lo_hz, f_hi_hz = finite("f_lo_hz", f_lo_hz), finite("f_hi_hz", f_hi_hz)
     if not 0 <= f_lo_hz < f_hi_hz <= nyquist:

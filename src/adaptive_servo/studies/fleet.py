@@ -83,6 +83,16 @@ class Fleet:
     xi2: np.ndarray
     temp_c: np.ndarray
 
+    def __post_init__(self):
+        names = ("f1_hz", "f2_hz", "xi1", "xi2", "temp_c")
+        arrays = [finite_array(k, getattr(self, k), ndim=1) for k in names]
+        if arrays[0].size == 0 or any(a.shape != arrays[0].shape for a in arrays):
+            raise ValueError(f"f1_hz, f2_hz, xi1, xi2 and temp_c must be 1-D arrays of one "
+                             f"nonzero length, got shapes {[a.shape for a in arrays]}")
+        for k, a in zip(names[:4], arrays):
+            if np.any(a <= 0):
+                raise ValueError(f"{k} must be > 0, got {a!r:.60}")
+
     def __len__(self):
         return self.f1_hz.size
 
@@ -184,6 +194,20 @@ class LoopMetrics:
     peak_db: np.ndarray
     stable: np.ndarray
     radius: np.ndarray = None
+
+    def __post_init__(self):
+        stable = np.asarray(self.stable)
+        if stable.dtype.kind != "b" or stable.ndim != 1 or stable.size == 0:
+            raise TypeError(f"stable must be a 1-D boolean array, got {self.stable!r:.60}")
+        n = stable.size
+        for k in ("crossover_hz", "phase_margin_deg", "gain_margin_db", "peak_db"):
+            a = finite_array(k, getattr(self, k), check_finite=False)    # inf gm: no crossing
+            if a.shape[:1] != (n,) or a.ndim != (2 if k == "peak_db" else 1):
+                raise ValueError(f"{k} must have {n} rows (one per drive), got shape {a.shape}")
+        if self.radius is not None:
+            r = finite_array("radius", self.radius, ndim=1)
+            if r.shape != (n,) or np.any(r < 0):
+                raise ValueError(f"radius must be {n} values >= 0, got {self.radius!r:.60}")
 
     def subset(self, n):
         """The metrics of the first ``n`` drives."""

@@ -27,7 +27,8 @@ from ..paper1 import estimator, experiment, hdd
 from . import fleet
 from ..base import paper
 from ..core import population
-from ..base.checks import count, finite, finite_array, in_range, instance, positive, system
+from ..base.checks import (count, finite, finite_array, finite_vector, generator, in_range,
+                           instance, positive, system)
 
 __all__ = [
     "DIMS", "MAX_DAMPING", "Population", "Mixture", "widened", "cross_entropy_fit",
@@ -66,7 +67,11 @@ class Population:
         in_range("damping_log_sd", self.damping_log_sd, 0.0, high=1.0, low_open=True)
         in_range("temp_coeff", self.temp_coeff, -0.01, high=0.01)
         finite("ref_temp_c", self.ref_temp_c)
-        lo, hi = (finite(f"temp_range_c[{i}]", t) for i, t in enumerate(self.temp_range_c))
+        nominal = finite_array("nominal_hz", self.nominal_hz, ndim=1)
+        if nominal.shape != (2,) or np.any(nominal <= 0):
+            raise ValueError(f"nominal_hz must be two frequencies > 0 (Hz), got "
+                             f"{self.nominal_hz!r:.60}")
+        lo, hi = finite_vector("temp_range_c", self.temp_range_c, 2)
         if not lo < hi:
             raise ValueError(f"temp_range_c must be (low, high) with low < high, "
                              f"got {self.temp_range_c!r}")
@@ -80,7 +85,7 @@ class Population:
 
     def sample(self, n, rng):
         """``n`` points x (n, 5) drawn from p with the numpy Generator ``rng``."""
-        n = count("n", n, 1, high=10**8)
+        n, rng = count("n", n, 1, high=10**8), generator("rng", rng)
         s = self.spread / self.screen
         # inverse-CDF draws of the truncated normal: no rejection loop, fixed stream use
         lo = ndtr(-1 / s)
@@ -133,7 +138,14 @@ class Mixture:
     betas: np.ndarray
 
     def __post_init__(self):
-        pops, alphas = tuple(self.populations), tuple(self.alphas)
+        if isinstance(self.populations, (str, bytes)) or not hasattr(self.populations, "__iter__"):
+            raise TypeError(f"populations must be a tuple of rare.Population, got "
+                            f"{self.populations!r:.60}")
+        pops = tuple(instance(f"populations[{i}]", p, Population)
+                     for i, p in enumerate(self.populations))
+        alphas = tuple(finite_array("alphas", self.alphas, ndim=1))
+        for name in ("means", "covs", "betas"):
+            finite_array(name, getattr(self, name))
         if not pops or len(alphas) != len(pops):
             raise ValueError(f"populations and alphas must be non-empty and of one length, got "
                              f"{len(pops)} and {len(alphas)}")
@@ -156,11 +168,12 @@ class Mixture:
 
     def alpha(self, population):
         """The defensive share of ``population`` in q (0 if it is not one of them)."""
+        instance("population", population, Population)
         return sum(a for p, a in zip(self.populations, self.alphas) if p == population)
 
     def sample(self, n, rng):
         """``n`` points (n, 5): the component of each draw first, then the points."""
-        n = count("n", n, 1, high=10**8)
+        n, rng = count("n", n, 1, high=10**8), generator("rng", rng)
         counts = rng.multinomial(n, np.concatenate([self.alphas, self.betas]))
         j = len(self.populations)
         parts = [p.sample(c, rng) for p, c in zip(self.populations, counts[:j]) if c]
@@ -186,7 +199,8 @@ class Mixture:
     def weights(self, x, population=None):
         """Importance weights p(x)/q(x) for ``population`` (default: the first), 0 outside
         its support: the same draws re-weighted serve every population."""
-        p = self.populations[0] if population is None else population
+        p = self.populations[0] if population is None else \
+            instance("population", population, Population)
         return np.exp(p.log_pdf_m(x) - self.log_pdf_m(x))
 
 
