@@ -62,6 +62,8 @@ def _bad(kind, base, nyquist=None):
         return scalar + [-0.5, 1.5]
     if kind == "count":                    # True is not 1; a huge count is refused
         return [NAN, INF, 2.5, -1, "3", None, True, HUGE]
+    if kind == "size":                     # a count >= 1 (samples, points, iterations)
+        return _bad("count", base) + [0]
     if kind == "seed":                     # a seed for np.random.default_rng
         return [NAN, 2.5, -1, "3", None, True]
     if kind == "gen":                      # a np.random.Generator
@@ -75,7 +77,7 @@ def _bad(kind, base, nyquist=None):
     if kind == "loop":                     # an adaptive_servo.Loop, closed-loop stable
         return [None, "loop", 1.0, obj("L"), obj("unstable")]
     if kind == "scenario":                 # an experiment.Scenario
-        return [None, "MODE1", 1.0, experiment.Noise()]
+        return [None, "MODE1", 1.0, experiment.Noise(), obj("tone_above_nyquist")]
     if kind == "noise":                    # an experiment.Noise
         return [None, "noise", 1.0, experiment.MODE1]
     if kind == "plants":                   # population.ModalPlants
@@ -146,7 +148,7 @@ def _edges(kind, base):
         if float(np.float32(base)) == float(base) or kind != "pos":
             out.append(np.float32(base))
         return out
-    if kind in ("count", "seed") and isinstance(base, (int, np.integer)) \
+    if kind in ("count", "size", "seed") and isinstance(base, (int, np.integer)) \
             and not isinstance(base, bool):
         return [np.int64(base), np.array(base)]
     if kind == "flag" and isinstance(base, (bool, np.bool_)):
@@ -239,11 +241,11 @@ def names(message, param):
 
 
 def _watchdog(_signum, _frame):
-    raise Hang(f"no answer within {LIMIT_S:g} s")
+    raise Hang("no answer within the limit")
 
 
-def timed_call(func, kwargs):
-    """func(**kwargs) under a LIMIT_S watchdog (SIGALRM in the main thread); Hang if it
+def timed_call(func, kwargs, limit=LIMIT_S):
+    """func(**kwargs) under a ``limit`` [s] watchdog (SIGALRM in the main thread); Hang if it
     ran past the limit, even when it ended by itself (a compiled loop is not
     interruptible)."""
     try:
@@ -252,14 +254,14 @@ def timed_call(func, kwargs):
         previous, armed = None, False
     t0 = time.perf_counter()
     if armed:
-        signal.setitimer(signal.ITIMER_REAL, LIMIT_S)
+        signal.setitimer(signal.ITIMER_REAL, limit)
     try:
         out = func(**kwargs)
     finally:
         if armed:
             signal.setitimer(signal.ITIMER_REAL, 0)
             signal.signal(signal.SIGALRM, previous)
-    if time.perf_counter() - t0 > LIMIT_S:
+    if time.perf_counter() - t0 > limit:
         raise Hang(f"took {time.perf_counter() - t0:.1f} s")
     return out
 
@@ -309,7 +311,8 @@ def classify(qual, param, value, edge):
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            out = timed_call(function(qual), kwargs)
+            # the valid call itself (1.6 s at most, measured) gets room on a busy machine
+            out = timed_call(function(qual), kwargs, LIMIT_S * (4 if param == BASE else 1))
     except Hang as e:
         return "hang", str(e)
     except (ValueError, TypeError) as e:
@@ -376,6 +379,7 @@ REGIONS = {"pos": st.floats(max_value=0.0), "freq": st.floats(max_value=0.0),
            "lam": st.floats(min_value=1.0, allow_nan=False) | st.floats(max_value=-1.0),
            "lamc": st.floats(min_value=1.0 + 1e-12, allow_nan=False),
            "count": st.floats(allow_nan=False).filter(lambda v: not float(v).is_integer()),
+           "size": st.floats(allow_nan=False).filter(lambda v: not float(v).is_integer()),
            "seed": st.integers(max_value=-1)}
 
 
@@ -397,7 +401,9 @@ def examples(qual):
 def drive(qual, record):
     """Make every call of one function: the fixed lists of its kinds, then generated
     reals (hypothesis, derandomised), handing each (param, value, edge) to ``record``;
-    the test and the report make the same calls."""
+    the test and the report make the same calls.  The valid call runs once first,
+    untimed: a compiled kernel's first call compiles it (seconds), which is no hang."""
+    base_result(qual) if SPEC[qual].get("valid", True) else None
     for case in corpus(qual):
         record(*case)
     strategy = generated(qual)

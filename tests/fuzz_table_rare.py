@@ -30,7 +30,7 @@ def robj(name):
 
 # f_hz is any grid fleet.evaluate takes (its kind there is "arr": a negative frequency
 # is the conjugate response, not an error)
-FLEET = dict(pop="pop", n="count", seed="seed", chunk="count", f_hz="grid",
+FLEET = dict(pop="pop", n="size", seed="seed", chunk="size", f_hz="grid",
              client="opaque", progress="flag")
 
 RARE = {
@@ -47,7 +47,7 @@ RARE = {
     "rare.failures": _spec(lambda: dict(pop=robj("pop"), x=robj("x2"), f_hz=robj("grid"),
                                         controller=obj("ctrl")),
                            dict(pop="pop", x="arr", f_hz="arr", controller="sys2",
-                                gm_min_db="nonneg", pm_min_deg="nonneg", chunk="count"),
+                                gm_min_db="nonneg", pm_min_deg="nonneg", chunk="size"),
                            cost=2),
     "rare.proposal_from_pilot": _spec(lambda: dict(pilot=robj("pilot"), x=robj("x"),
                                                    flags=robj("flags"),
@@ -61,7 +61,7 @@ RARE = {
     "scale.chunk_flags": _spec(lambda: dict(pop=robj("pop"), size=2,
                                             seed_seq=np.random.SeedSequence(0),
                                             f_hz=robj("grid")),
-                               dict(pop="pop", size="count", seed_seq="opaque",
+                               dict(pop="pop", size="size", seed_seq="opaque",
                                     f_hz="arr"), cost=2),
     "scale.flags": _spec(lambda: dict(pop=robj("pop"), n=2, chunk=2, f_hz=robj("grid")),
                          dict(FLEET), cost=2),
@@ -70,7 +70,7 @@ RARE = {
     # bad values only (no valid call: it needs the [scale] extra): each is rejected
     # before a cluster would start
     "scale.local_client": _spec(lambda: dict(workers=1, processes=False),
-                                dict(workers="count", processes="flag")) | {"valid": False},
+                                dict(workers="size", processes="flag")) | {"valid": False},
 }
 
 NOT_FUZZED_RARE = {

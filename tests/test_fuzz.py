@@ -1,14 +1,19 @@
-"""Our own fuzz campaign (issue 16): every public function, per parameter kind, gets
-generated bad inputs (NaN, inf, out-of-range, numeric strings, wrong types and shapes,
-continuous, MIMO or mis-sampled systems) and valid edge inputs (float32, read-only,
-Fortran-ordered arrays, lambda = +-1, a TransferFunction for a StateSpace).
+"""Our own fuzz campaign (issues 16 and 24): every public callable (functions, classes,
+methods and properties, fuzz_cases.public_callables) gets generated bad inputs per
+parameter kind (NaN, inf, out-of-range, numeric strings, wrong types and shapes; NaN,
+continuous, MIMO or mis-sampled systems; an unstable loop, a Fleet for plants, a
+Mixture for a Population, a Scenario with a tone above Nyquist; truth-tested flags;
+True, 0 and 10^12 as counts; negative or float seeds and a RandomState for a Generator;
+frequencies at and just above Nyquist; descending grids) and valid edge inputs
+(float32 and 0-d scalars, numpy ints, read-only and Fortran-ordered arrays, a
+TransferFunction for a StateSpace), each call under a watchdog (fuzz_cases.LIMIT_S).
 
-Each function gets every value of its kinds' fixed lists (a costly one every cost-th)
-and generated reals from the bad region of its scalar kinds.  The contract: bad input raises ValueError (TypeError for a wrong type) and never another
-exception, a silent NaN/inf or a plausible value; valid edges work and stay finite.  The
-table and the generator live in tests/fuzz_cases.py; benchmarks/fuzz_report.py tallies
-the same calls.  KNOWN_GAPS lists what is not yet fixed, parameter by parameter, so the
-test holds the line on everything else; remove an entry when it is fixed.
+The contract: bad input raises ValueError or TypeError and never another exception,
+a silent NaN/inf, a plausible value or a hang; valid edges work and stay finite.  A
+message names the argument only as a whole word.  The table and the generator live
+in tests/fuzz_cases.py; benchmarks/fuzz_report.py tallies the same calls.  KNOWN_GAPS
+lists what is not yet fixed, parameter by parameter, so the test holds the line on
+everything else; remove an entry when it is fixed.
 """
 
 import pytest
@@ -57,7 +62,9 @@ def test_a_message_names_the_argument_as_a_word():
 def test_a_slow_call_is_a_hang():
     import time
     with pytest.raises(fc.Hang):
-        fc.timed_call(lambda: time.sleep(fc.LIMIT_S + 5), {})
+        fc.timed_call(lambda: time.sleep(5), {}, limit=0.2)
+    assert fc.timed_call(lambda: 3, {}, limit=0.2) == 3          # the alarm is off again
+    time.sleep(0.3)
 
 
 @pytest.fixture(scope="module")

@@ -54,7 +54,11 @@ def scaled_noise(scale, noise=experiment.Noise()):
 
 
 def _scenario(scenario):
-    return instance("scenario", scenario, experiment.Scenario)
+    """The scenario, with every tone below its Nyquist frequency."""
+    instance("scenario", scenario, experiment.Scenario)
+    for i, f in enumerate(np.ravel(scenario.tones_hz)):
+        below_nyquist(f"scenario.tones_hz[{i}]", f, scenario.Ts)
+    return scenario
 
 
 def _mode_index(scenario, mode_index):
