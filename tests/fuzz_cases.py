@@ -94,7 +94,7 @@ def _bad(kind, base, nyquist=None):
         return _bad("parr", base)
     if kind in ("arr", "barr", "carr", "parr"):
         b = np.asarray([1.0, 2.0] if base is None else base)      # an optional array
-        out = [None, "1, 2"]
+        out = [None, "1, 2", [[1.0, 2.0], [1.0]]]                 # ragged: no array
         if kind == "parr" and b.ndim:      # an empty grid of frequencies is merely empty
             out.append(np.array([]).reshape((0,) * b.ndim))
         if b.size:

@@ -13,7 +13,7 @@ __all__ = [
     "StepSizeWarning", "finite", "positive", "positive_array", "in_range",
     "below_nyquist", "finite_array", "count", "finite_complex", "complex_array",
     "system", "filter_pair", "finite_vector", "notch_list", "instance", "check_modes",
-    "MAX_SIZE", "flag", "generator", "text"
+    "MAX_SIZE", "flag", "generator", "text", "as_array"
 ]
 
 MAX_SIZE = 10**8
@@ -84,9 +84,19 @@ def finite_array(name, values, *, ndim=None, check_finite=True):
     return _numeric_array(name, values, float, ndim, check_finite)
 
 
+def as_array(name, values):
+    """``np.asarray(values)``; a ragged list (rows of different lengths) is a ValueError
+    naming the argument, not numpy's "inhomogeneous shape"."""
+    try:
+        return np.asarray(values)
+    except ValueError:
+        raise ValueError(f"{name} must be a rectangular array (rows of one length), got "
+                         f"{values!r:.60}") from None
+
+
 def _numeric_array(name, values, dtype, ndim, check_finite):
     """The shared body of :func:`finite_array` (float) and :func:`complex_array`."""
-    arr = np.asarray(values)
+    arr = as_array(name, values)
     kinds, what = ("biufc", "a numeric") if dtype is complex else ("biuf", "a real numeric")
     if arr.dtype.kind not in kinds:
         raise TypeError(f"{name} must be {what} array, got dtype {arr.dtype}")

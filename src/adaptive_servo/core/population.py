@@ -17,7 +17,7 @@ import control
 import numpy as np
 
 from ..kernels.fleet import plant_rows
-from ..base.checks import (MAX_SIZE, complex_array, count, finite_array, in_range, instance,
+from ..base.checks import (MAX_SIZE, as_array, complex_array, count, finite_array, in_range, instance,
                            positive, system)
 from .lti import ss_arrays
 
@@ -328,7 +328,7 @@ def closed_loop(plant_arrays, controller):
 
 def _square_batch(M):
     """``M`` as a finite numeric batch of square matrices (n, m, m), or a named error."""
-    M = np.asarray(M)
+    M = as_array("M", M)
     if M.dtype.kind not in "biufc":
         raise TypeError(f"M must be a numeric batch of square matrices, got dtype {M.dtype}")
     if M.ndim != 3 or M.shape[1] != M.shape[2] or not np.isfinite(M).all():

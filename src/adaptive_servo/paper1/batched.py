@@ -30,10 +30,12 @@ def check_mode_arrays(f1_hz, f2_hz, xi1, xi2, *, Ts):
     Ts = positive("Ts", Ts)
     f1 = finite_array("f1_hz", f1_hz, ndim=1)
     f2 = finite_array("f2_hz", f2_hz, ndim=1)
-    for name, arr in (("f2_hz", f2), ("xi1", np.broadcast_to(xi1, f1.shape)),
-                      ("xi2", np.broadcast_to(xi2, f1.shape))):
-        if np.shape(arr) != f1.shape:
-            raise ValueError(f"{name} must have the shape of f1_hz {f1.shape}, got {np.shape(arr)}")
+    for name, arr in (("f2_hz", f2), ("xi1", finite_array("xi1", xi1)),
+                      ("xi2", finite_array("xi2", xi2))):
+        if np.shape(arr) not in (f1.shape, () if name != "f2_hz" else f1.shape):
+            raise ValueError(f"{name} must have the shape of f1_hz {f1.shape}"
+                             f"{' (or be one number)' if name != 'f2_hz' else ''}, got "
+                             f"{np.shape(arr)}")
     nyq = 0.5 / Ts
     for name, arr in (("f1_hz", f1), ("f2_hz", f2)):
         if np.any(arr <= 0) or np.any(arr >= nyq):

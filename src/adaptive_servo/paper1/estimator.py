@@ -15,8 +15,8 @@ import numpy as np
 
 from ..base import cache
 from ..kernels.lms import lms_rows
-from ..base.checks import (MAX_SIZE, StepSizeWarning, below_nyquist, count, finite_array,
-                           in_range, positive, positive_array)
+from ..base.checks import (MAX_SIZE, StepSizeWarning, as_array, below_nyquist, count,
+                           finite_array, in_range, positive, positive_array)
 
 __all__ = [
     "excitation", "bandpass_gain", "bandpass", "fir_filter", "fir_output",
@@ -247,7 +247,7 @@ def lms(x, mu, lam0=0.0, *, every=1, final_only=False, out=None):
         every ``every``-th of them, or only the final value.
     """
     x = finite_array("x", x, ndim=(1, 2), check_finite=False)
-    if np.ndim(mu) != 0 or np.asarray(mu).dtype.kind not in "biuf":
+    if np.ndim(as_array("mu", mu)) != 0 or np.asarray(mu).dtype.kind not in "biuf":
         # float() would take a 0-d string array or a 1-element list as a step size
         raise TypeError(f"mu must be one real number, got {mu!r:.60}")
     mu = positive("mu", mu)

@@ -14,8 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..base import paper
-from ..base.checks import (count, filter_pair, finite, finite_array, finite_vector, in_range,
-                           instance, positive)
+from ..base.checks import (as_array, count, filter_pair, finite, finite_array, finite_vector,
+                           in_range, instance, positive)
 from ..core import population
 from ..core.lti import filter_response, response_hz
 from ..kernels.fleet import loop_rows
@@ -196,7 +196,7 @@ class LoopMetrics:
     radius: np.ndarray = None
 
     def __post_init__(self):
-        stable = np.asarray(self.stable)
+        stable = as_array("stable", self.stable)
         if stable.dtype.kind != "b" or stable.ndim != 1 or stable.size == 0:
             raise TypeError(f"stable must be a 1-D boolean array, got {self.stable!r:.60}")
         n = stable.size

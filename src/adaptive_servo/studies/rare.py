@@ -27,7 +27,7 @@ from ..paper1 import estimator, experiment, hdd
 from . import fleet
 from ..base import paper
 from ..core import population
-from ..base.checks import (count, finite, finite_array, finite_vector, generator, in_range,
+from ..base.checks import (as_array, count, finite, finite_array, finite_vector, generator, in_range,
                            instance, positive, system)
 
 __all__ = [
@@ -207,7 +207,7 @@ class Mixture:
 def _flags(name, fail, n):
     """Failure flags of n points: booleans, or numbers that are all 0 or 1 (a NaN or 0.3
     is no flag, and casting it to bool would count it as a failure)."""
-    arr = np.asarray(fail)
+    arr = as_array(name, fail)
     if arr.dtype.kind not in "biuf":
         raise TypeError(f"{name} must be an array of booleans, got dtype {arr.dtype}")
     if arr.shape != (n,):
@@ -237,7 +237,7 @@ def cross_entropy_fit(x, w, fail, *, floor_sd):
     x = finite_array("x", x, ndim=2)
     w = finite_array("w", w, ndim=1)
     floor = finite_array("floor_sd", floor_sd, ndim=1)
-    if w.shape != (x.shape[0],) or np.shape(fail) != w.shape or floor.shape != (2,):
+    if w.shape != (x.shape[0],) or as_array("fail", fail).shape != w.shape or floor.shape != (2,):
         raise ValueError(f"w and fail must have shape ({x.shape[0]},), floor_sd (2,); got "
                          f"{w.shape}, {np.shape(fail)}, {floor.shape}")
     fail = _flags("fail", fail, x.shape[0])
@@ -279,7 +279,7 @@ def rate_estimate(w, fail, alpha=None, *, z=1.96):
     With no failure the interval is [0, 3/(alpha n)]: every weight of a defensive
     mixture is at most 1/alpha, and no failure in n draws bounds q(F) by 3/n (95 %)."""
     w = finite_array("w", w, ndim=1)
-    if np.shape(fail) != w.shape or np.any(w < 0):
+    if as_array("fail", fail).shape != w.shape or np.any(w < 0):
         raise ValueError(f"fail must have the shape of w {w.shape} and w must be >= 0, got "
                          f"{np.shape(fail)}")
     fail = _flags("fail", fail, w.size)
