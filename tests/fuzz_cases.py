@@ -316,10 +316,10 @@ def classify(qual, param, value, edge):
     except Hang as e:
         return "hang", str(e)
     except (ValueError, TypeError) as e:
-        if edge:
+        named = names(str(e), param)
+        if edge or (edge is None and not named):   # python-control's "invalid timebase"
             return "edge failed", f"{type(e).__name__}: {e}"
-        return ("named" if names(str(e), param) else "poor message"), \
-            f"{type(e).__name__}: {e}"
+        return ("named" if named else "poor message"), f"{type(e).__name__}: {e}"
     except Exception as e:                  # noqa: BLE001 - the point is to catch them all
         return ("edge failed" if edge else "another exception"), f"{type(e).__name__}: {e}"
     nan, inf = _non_finite(out)
