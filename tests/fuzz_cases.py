@@ -197,15 +197,16 @@ class Hang(BaseException):
     no ``except Exception`` in the package swallows it)."""
 
 
-def function(qual):
+def function(qual, instance=None):
     """The public callable called qual: 'module.name' (a function or a class), or a
-    method or property of a valid instance ('module.Class.name', the table's ``self``)."""
+    method or property of a valid instance ('module.Class.name', the table's ``self``,
+    or ``instance``)."""
     spec = SPEC.get(qual, {})
     if spec.get("target") is not None:     # a wrapper (Loop.with_notches takes *notches)
         return spec["target"]()
     if spec.get("self") is not None:
         name = qual.rpartition(".")[2]
-        instance = spec["self"]()
+        instance = spec["self"]() if instance is None else instance
         if isinstance(getattr(type(instance), name, None), property):
             return lambda: getattr(instance, name)
         return getattr(instance, name)
@@ -299,6 +300,7 @@ def base_result(qual):
 
 
 BASE = "(valid call)"            # the param of the case that makes the base call itself
+SELF = "(instance)"              # the param of a method called on another valid instance
 
 
 def classify(qual, param, value, edge):
@@ -306,13 +308,14 @@ def classify(qual, param, value, edge):
     ``edge``: True for a valid edge, False for a bad value, None for a value that may
     be accepted (then with a finite result) or refused (naming the argument)."""
     kwargs = SPEC[qual]["base"]()
-    if param != BASE:
+    if param not in (BASE, SELF):
         kwargs |= {param: value}
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
+            func = function(qual, value if param == SELF else None)
             # the valid call itself (1.6 s at most, measured) gets room on a busy machine
-            out = timed_call(function(qual), kwargs, LIMIT_S * (4 if param == BASE else 1))
+            out = timed_call(func, kwargs, LIMIT_S * (4 if param in (BASE, SELF) else 1))
     except Hang as e:
         return "hang", str(e)
     except (ValueError, TypeError) as e:
@@ -323,7 +326,7 @@ def classify(qual, param, value, edge):
     except Exception as e:                  # noqa: BLE001 - the point is to catch them all
         return ("edge failed" if edge else "another exception"), f"{type(e).__name__}: {e}"
     nan, inf = _non_finite(out)
-    base_nan, base_inf = (nan, inf) if param == BASE else base_result(qual)
+    base_nan, base_inf = (nan, inf) if param in (BASE, SELF) else base_result(qual)
     if nan > base_nan or inf > base_inf:
         return ("edge failed" if edge else "silent non-finite"), f"{nan} NaN, {inf} inf"
     if edge or edge is None:
@@ -370,6 +373,7 @@ def corpus(qual):
             out += [(param, v, None) for v in _either(kind, base)]
     # a costly function: every cost-th case; "valid": False, no valid call can run here
     valid = [(BASE, None, True)] if SPEC[qual].get("valid", True) else []
+    valid += [(SELF, make(), True) for make in SPEC[qual].get("selves", ())]
     return valid + out[::SPEC[qual]["cost"]]
 
 

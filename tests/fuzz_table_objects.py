@@ -14,6 +14,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 
+import control  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
@@ -45,9 +46,10 @@ def oobj(name):
     return make[name]()
 
 
-def _method(self, base, kinds, cost=1):
-    """A method or property of the instance ``self()``."""
-    return _spec(base, kinds, cost) | {"self": self}
+def _method(self, base, kinds, cost=1, selves=()):
+    """A method or property of the instance ``self()`` (and of each of ``selves``, other
+    valid instances: an unstable loop, one of TransferFunctions)."""
+    return _spec(base, kinds, cost) | {"self": self, "selves": selves}
 
 
 def _with_notches(notches=(((1.0, 0.5), (1.0, 0.2)),)):
@@ -57,22 +59,25 @@ def _with_notches(notches=(((1.0, 0.5), (1.0, 0.2)),)):
 
 NONE = lambda: {}                 # noqa: E731 - a call with every default
 LOOP = lambda: obj("loop")        # noqa: E731
+# other valid loops: closed-loop unstable; plant and controller as TransferFunctions
+LOOPS = (lambda: obj("unstable"),
+         lambda: Loop(control.tf(hdd.plant()), control.tf(hdd.controller())))
 
 OBJECTS = {
     # core.loop
     "loop.Loop": _spec(lambda: dict(plant=hdd.plant(), controller=hdd.controller()),
                        dict(plant="sys", controller="sys2", notches="filters"), cost=2),
-    "loop.Loop.Ts": _method(LOOP, NONE, {}),
+    "loop.Loop.Ts": _method(LOOP, NONE, {}, selves=LOOPS),
     "loop.Loop.with_notches": _spec(lambda: {}, dict(notches="filters")) | {
         "target": lambda: _with_notches},
-    "loop.Loop.notch_filter": _method(LOOP, NONE, {}),
-    "loop.Loop.open_loop": _method(LOOP, NONE, {}),
-    "loop.Loop.sensitivity": _method(LOOP, NONE, {}),
-    "loop.Loop.excitation_to_pes": _method(LOOP, NONE, {}),
+    "loop.Loop.notch_filter": _method(LOOP, NONE, {}, selves=LOOPS),
+    "loop.Loop.open_loop": _method(LOOP, NONE, {}, selves=LOOPS),
+    "loop.Loop.sensitivity": _method(LOOP, NONE, {}, selves=LOOPS),
+    "loop.Loop.excitation_to_pes": _method(LOOP, NONE, {}, selves=LOOPS),
     "loop.Loop.response": _method(LOOP, lambda: dict(f_hz=[100.0, 1000.0]),
-                                  dict(f_hz="arr", of="choice")),
-    "loop.Loop.is_stable": _method(LOOP, NONE, {}),
-    "loop.Loop.margins": _method(LOOP, NONE, dict(f_min_hz="pos"), cost=2),
+                                  dict(f_hz="arr", of="choice"), selves=LOOPS),
+    "loop.Loop.is_stable": _method(LOOP, NONE, {}, selves=LOOPS),
+    "loop.Loop.margins": _method(LOOP, NONE, dict(f_min_hz="pos"), cost=2, selves=LOOPS),
     # core.population
     "population.ModalPlants": _spec(lambda: dict(
         rigid=obj("modal").rigid, integrator=obj("modal").integrator,
