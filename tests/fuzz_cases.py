@@ -72,6 +72,10 @@ def _bad(kind, base, nyquist=None):
         return ["no", 1, None, 0.0, "True"]
     if kind == "grid":                     # an ascending frequency grid (a negative
         return _bad("arr", base) + [np.asarray(base, float)[::-1].copy()]  # f: conjugate)
+    if kind == "tones":                    # tone frequencies, each below Nyquist
+        nyq = nyquist or 0.5 / TS
+        edge = [np.append(np.asarray(base, float), v) for v in (nyq, nyq * (1 + 1e-9))]
+        return _bad("arr", base) + edge
     if kind == "text":                     # a label or a name
         return [None, 1.0, ["a"]]
     if kind == "loop":                     # an adaptive_servo.Loop, closed-loop stable
@@ -153,7 +157,7 @@ def _edges(kind, base):
         return [np.int64(base), np.array(base)]
     if kind == "flag" and isinstance(base, (bool, np.bool_)):
         return [np.bool_(base)]
-    if kind in ("arr", "barr", "carr", "parr"):
+    if kind in ("arr", "barr", "carr", "parr", "tones"):
         b = np.asarray(base)
         if b.dtype.kind not in "fc" or b.size == 0:
             return []

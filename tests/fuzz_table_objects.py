@@ -98,7 +98,7 @@ OBJECTS = {
     "experiment.Noise": _spec(NONE, dict(nrro_rms="nonneg", nrro_corner_hz="pos",
                                          measurement_rms="nonneg")),
     "experiment.Scenario": _spec(lambda: dict(tones_hz=MODE1.tones_hz, bpf=MODE1.bpf),
-                                 dict(tones_hz="arr", bpf="filters", modes="pairs",
+                                 dict(tones_hz="tones", bpf="filters", modes="pairs",
                                       noise="noise", Ts="pos")),
     "experiment.Run.x": _method(lambda: obj("run"), NONE, {}),
     # studies.fleet

@@ -27,8 +27,10 @@ MIN_CALLS = 3000
 # what is not yet fixed, {"module.function": {"param": (rows, ...)}}: remove an entry
 # when it is fixed.  These are in paper1/experiment.py and paper1/correction.py, which
 # the fix of issue 24's items 5 and 10 (an unstable loop, the engineer's path) rewrites:
-# an unstable Loop is not refused, n has no size limit, with_interior is truth-tested
+# an unstable Loop is not refused, n has no size limit, with_interior is truth-tested,
+# a Scenario takes a tone at or above Nyquist
 KNOWN_GAPS = {
+    "experiment.Scenario": {"tones_hz": ("plausible value",)},
     "experiment.closed_loop_pes": {"loop": ("plausible value",)},
     "experiment.settle_samples": {"loop": ("plausible value",), "n": ("plausible value",)},
     "experiment.noise_to_pes": {"n": ("another exception",)},

@@ -125,8 +125,14 @@ def y_star_bound(amplitudes, tones_hz, f_r_hz, *, Ts):
 
 def y_star_bound_exact(amplitudes, tones_hz, lam_star, *, Ts):
     """(46) with lambda* itself in place of cos(w_r Ts): sum 2abs(a_i)abs(cos(w_i Ts) - lambda*)."""
-    a = finite_array("amplitudes", amplitudes, ndim=1)
-    w = 2 * np.pi * finite_array("tones_hz", tones_hz, ndim=1) * positive("Ts", Ts)
+    a, Ts = finite_array("amplitudes", amplitudes, ndim=1), positive("Ts", Ts)
+    tones = finite_array("tones_hz", tones_hz, ndim=1)
+    if tones.shape != a.shape:
+        raise ValueError(f"amplitudes and tones_hz must have one shape, got {a.shape} and "
+                         f"{tones.shape}")
+    for i, f in enumerate(tones):
+        below_nyquist(f"tones_hz[{i}]", f, Ts)
+    w = 2 * np.pi * tones * Ts
     lam_star = in_range("lam_star", lam_star, -1.0, high=1.0)
     return float(np.sum(2 * np.abs(a) * np.abs(np.cos(w) - lam_star)))
 

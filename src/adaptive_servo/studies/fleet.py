@@ -14,8 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..base import paper
-from ..base.checks import (as_array, count, filter_pair, finite, finite_array, finite_vector,
-                           in_range, instance, positive)
+from ..base.checks import (as_array, below_nyquist, count, filter_pair, finite, finite_array,
+                           finite_vector, in_range, instance, positive)
 from ..core import population
 from ..core.lti import filter_response, response_hz
 from ..kernels.fleet import loop_rows
@@ -162,6 +162,8 @@ def tone_estimates(plants, controller, tones_hz, *, bpf):
     """
     population.check_controller(controller, instance("plants", plants, population.ModalPlants).Ts)
     tones = finite_array("tones_hz", tones_hz, ndim=1)
+    for i, f in enumerate(tones):
+        below_nyquist(f"tones_hz[{i}]", f, plants.Ts)
     bpf = filter_pair("bpf", bpf)
     P = population.response(plants, tones)
     C = response_hz(controller, tones)
