@@ -13,7 +13,7 @@ __all__ = [
     "StepSizeWarning", "finite", "positive", "positive_array", "in_range",
     "below_nyquist", "finite_array", "count", "finite_complex", "complex_array",
     "system", "filter_pair", "finite_vector", "notch_list", "instance", "check_modes",
-    "MAX_SIZE", "flag", "generator", "text", "as_array"
+    "MAX_SIZE", "flag", "generator", "text", "as_array", "sequence"
 ]
 
 MAX_SIZE = 10**8
@@ -145,6 +145,14 @@ def generator(name, rng):
         raise TypeError(f"{name} must be a numpy.random.Generator (numpy.random."
                         f"default_rng(seed)), got {type(rng).__name__}")
     return rng
+
+
+def sequence(name, value):
+    """``value`` as a tuple: a list, tuple, array or other iterable (a string or a
+    scalar is a TypeError)."""
+    if isinstance(value, (str, bytes)) or not hasattr(value, "__iter__"):
+        raise TypeError(f"{name} must be a sequence, got {value!r:.60}")
+    return tuple(value)
 
 
 def text(name, value):

@@ -23,7 +23,8 @@ from dataclasses import dataclass
 import numpy as np
 from matplotlib import ticker
 
-from ..base.checks import count, finite_array, finite_vector, flag, instance, positive, text
+from ..base.checks import (count, finite_array, finite_vector, flag, instance, positive,
+                           sequence, text)
 
 __all__ = [
     "GAP", "COLOURS", "FONT_PX", "Slider", "Curve", "Panel", "Explorer", "explorer"
@@ -52,18 +53,12 @@ class Slider:
 
     def __post_init__(self):
         text("label", self.label)
-        values = _sequence("values", self.values)
+        values = sequence("values", self.values)
         if not values:
             raise ValueError(f"Slider {self.label!r}: values must not be empty")
         object.__setattr__(self, "values", values)
         count("start", self.start, 0, high=len(values) - 1)
 
-
-def _sequence(name, value):
-    """``value`` as a tuple (a list, tuple or array; a string or a scalar is refused)."""
-    if isinstance(value, (str, bytes)) or not hasattr(value, "__iter__"):
-        raise TypeError(f"{name} must be a sequence, got {value!r:.60}")
-    return tuple(value)
 
 
 @dataclass(frozen=True)
@@ -104,7 +99,7 @@ class Panel:
     legend: str = "upper right"
 
     def __post_init__(self):
-        for i, c in enumerate(_sequence("curves", self.curves)):
+        for i, c in enumerate(sequence("curves", self.curves)):
             instance(f"curves[{i}]", c, Curve)
         text("xlabel", self.xlabel), text("ylabel", self.ylabel)
         for name in ("xlim", "ylim"):
@@ -327,7 +322,7 @@ def explorer(name, sliders, panels, *, readout, width=680, columns=1):
     if not re.fullmatch(r"[A-Za-z][\w-]*", text("name", name)):
         raise ValueError(f"name must start with a letter and hold only letters, digits, "
                          f"'_' or '-', got {name!r}")
-    sliders, panels = _sequence("sliders", sliders), _sequence("panels", panels)
+    sliders, panels = sequence("sliders", sliders), sequence("panels", panels)
     for i, s in enumerate(sliders):
         instance(f"sliders[{i}]", s, Slider)
     for i, p in enumerate(panels):

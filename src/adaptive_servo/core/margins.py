@@ -47,8 +47,8 @@ class Margins:
     phase_crossovers_hz: tuple = ()
 
 
-def _grid(L, f_min_hz, name="L"):
-    Ts = system(name, L)
+def _grid(L, f_min_hz):
+    Ts = system("loop", L)
     f_lo = below_nyquist("f_min_hz", f_min_hz, Ts)
     f = np.geomspace(f_lo, 0.5 / Ts * (1 - 1e-6), GRID_POINTS)
     return Ts, f, response_hz(L, f)
@@ -83,6 +83,7 @@ def margins(L, f_min_hz=10.0):
     """:class:`Margins` of the discrete SISO loop gain ``L`` (python-control system with
     its own ``dt``), scanned from ``f_min_hz`` to Nyquist; ValueError if abs(L) never
     falls through 1 there."""
+    system("L", L)                      # named as the caller wrote it (_grid says loop)
     Ts, f, Lf = _grid(L, f_min_hz)
     down, every = _gain_brackets(Lf)
     if down.size == 0:
@@ -115,7 +116,7 @@ def phase_margin_deg(loop, f_min_hz=10.0):
 def phase_crossovers_hz(loop, f_min_hz=10.0):
     """Frequencies where the angle of L passes through -180 deg (L real and negative),
     Nyquist included when L is negative there."""
-    Ts, f, Lf = _grid(loop, f_min_hz, "loop")
+    Ts, f, Lf = _grid(loop, f_min_hz)
     return _phase_crossings(loop, Ts, f, Lf)
 
 

@@ -27,8 +27,8 @@ from ..paper1 import estimator, experiment, hdd
 from . import fleet
 from ..base import paper
 from ..core import population
-from ..base.checks import (as_array, count, finite, finite_array, finite_vector, generator, in_range,
-                           instance, positive, system)
+from ..base.checks import (as_array, count, finite, finite_array, finite_vector, generator,
+                           in_range, instance, positive, sequence, system)
 
 __all__ = [
     "DIMS", "MAX_DAMPING", "Population", "Mixture", "widened", "cross_entropy_fit",
@@ -67,10 +67,8 @@ class Population:
         in_range("damping_log_sd", self.damping_log_sd, 0.0, high=1.0, low_open=True)
         in_range("temp_coeff", self.temp_coeff, -0.01, high=0.01)
         finite("ref_temp_c", self.ref_temp_c)
-        nominal = finite_array("nominal_hz", self.nominal_hz, ndim=1)
-        if nominal.shape != (2,) or np.any(nominal <= 0):
-            raise ValueError(f"nominal_hz must be two frequencies > 0 (Hz), got "
-                             f"{self.nominal_hz!r:.60}")
+        if np.any(finite_vector("nominal_hz", self.nominal_hz, 2) <= 0):
+            raise ValueError(f"nominal_hz must be two frequencies > 0, got {self.nominal_hz!r}")
         lo, hi = finite_vector("temp_range_c", self.temp_range_c, 2)
         if not lo < hi:
             raise ValueError(f"temp_range_c must be (low, high) with low < high, "
@@ -138,14 +136,10 @@ class Mixture:
     betas: np.ndarray
 
     def __post_init__(self):
-        if isinstance(self.populations, (str, bytes)) or not hasattr(self.populations, "__iter__"):
-            raise TypeError(f"populations must be a tuple of rare.Population, got "
-                            f"{self.populations!r:.60}")
         pops = tuple(instance(f"populations[{i}]", p, Population)
-                     for i, p in enumerate(self.populations))
+                     for i, p in enumerate(sequence("populations", self.populations)))
         alphas = tuple(finite_array("alphas", self.alphas, ndim=1))
-        for name in ("means", "covs", "betas"):
-            finite_array(name, getattr(self, name))
+        [finite_array(k, getattr(self, k)) for k in ("means", "covs", "betas")]
         if not pops or len(alphas) != len(pops):
             raise ValueError(f"populations and alphas must be non-empty and of one length, got "
                              f"{len(pops)} and {len(alphas)}")
