@@ -410,6 +410,10 @@ from fuzz_table_objects import OBJECTS, RECORDS  # noqa: E402 - classes, methods
 
 SPEC |= OBJECTS
 
+from fuzz_table_fixed_point import FIXED_POINT, RECORDS_FIXED_POINT  # noqa: E402
+
+SPEC |= FIXED_POINT
+
 # presentation only: the figure helpers (tests/test_bad_input.py exempts them too)
 PRESENTATION = {
     "plotting.use_book_style": "presentation only",
@@ -423,4 +427,4 @@ PRESENTATION = {
 NOT_FUZZED = dict(PRESENTATION)
 
 NOT_FUZZED |= NOT_FUZZED_RARE
-NOT_FUZZED |= RECORDS
+NOT_FUZZED |= RECORDS | RECORDS_FIXED_POINT

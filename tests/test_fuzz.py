@@ -35,6 +35,12 @@ KNOWN_GAPS = {
     "experiment.settle_samples": {"loop": ("plausible value",), "n": ("plausible value",)},
     "experiment.noise_to_pes": {"n": ("another exception",)},
     "correction.corrected_from_pes": {"with_interior": ("plausible value",)},
+    # paper1/fixed_point.py came to main while this round was written on a branch (its
+    # table, tests/fuzz_table_fixed_point.py, is used once merged): outputs is truth-
+    # tested, n and tail have no size limit
+    "fixed_point.lms": {"outputs": ("plausible value",)},
+    "fixed_point.peak_gain": {"n": ("another exception",)},
+    "fixed_point.zero_input_tail": {"tail": ("another exception",)},
 }
 
 
