@@ -43,7 +43,7 @@ def _bad(kind, base, nyquist=None):
     """Clearly invalid values for a parameter of ``kind`` whose valid value is ``base``
     (``nyquist``: the call's Nyquist frequency, for a frequency below it)."""
     typed = [STRING_NUMBER, None, [1.0, 2.0]]
-    scalar = [NAN, INF, -INF] + typed
+    scalar = [NAN, INF, -INF, True] + typed        # True is a flag, not the number 1
     if kind in ("pos", "freq", "freqn"):   # freqn: up to Nyquist, Nyquist included
         edge = [nyquist, nyquist * (1 + 1e-9)] if kind != "pos" and nyquist else []
         return scalar + [0.0, -1.0, -1e-300] + ([1e300] if kind != "pos" else []) + \

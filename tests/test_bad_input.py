@@ -98,7 +98,7 @@ CASES = [
     (lti.filter_response, ([1.0], [1.0], 2e4), {"Ts": TS}, ValueError, "f_hz must lie in"),
     (lti.filter_response, ([1.0], [0.0, 1.0], 100.0), {"Ts": TS}, ValueError, "a\\[0\\] must be nonzero"),
     (lti.filter_response, (np.ones((2, 3)), np.ones((3, 3)), 100.0), {"Ts": TS}, ValueError,
-     "the same batch shape"),
+     "with one batch shape"),
     (lti.zoh, (hdd.actuator(), -1.0), {}, ValueError, "Ts must be > 0"),
     (lti.simulate, (L, [1.0, np.nan]), {}, ValueError, "u must contain only finite"),
     (lti.simulate, (hdd.actuator(), np.ones(4)), {}, ValueError, "sys must be discrete"),

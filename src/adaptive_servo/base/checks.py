@@ -31,6 +31,9 @@ def finite(name, value):
     if isinstance(value, (str, bytes)):
         # float("19008") would succeed: a number typed as text is a mistake upstream
         raise TypeError(f"{name} must be a real number, got the string {value!r}")
+    if isinstance(value, (bool, np.bool_)):
+        # float(True) is 1.0: a flag passed for a number is a mistake upstream too
+        raise TypeError(f"{name} must be a real number, got the bool {value!r}")
     try:
         x = float(value)
     except (TypeError, ValueError):
@@ -70,7 +73,7 @@ def in_range(name, value, low, *, high, low_open=False, high_open=False):
 
 def below_nyquist(name, f_hz, Ts):
     """A frequency in Hz strictly between 0 and the Nyquist frequency 1/(2 Ts)."""
-    nyquist = 0.5 / Ts
+    nyquist = 0.5 / positive("Ts", Ts)
     return in_range(name, f_hz, 0.0, high=nyquist, low_open=True, high_open=True)
 
 
@@ -97,7 +100,8 @@ def as_array(name, values):
 def _numeric_array(name, values, dtype, ndim, check_finite):
     """The shared body of :func:`finite_array` (float) and :func:`complex_array`."""
     arr = as_array(name, values)
-    kinds, what = ("biufc", "a numeric") if dtype is complex else ("biuf", "a real numeric")
+    # no bool: True is a flag, not the number 1 (a mask is no array of numbers either)
+    kinds, what = ("iufc", "a numeric") if dtype is complex else ("iuf", "a real numeric")
     if arr.dtype.kind not in kinds:
         raise TypeError(f"{name} must be {what} array, got dtype {arr.dtype}")
     arr = arr.astype(dtype, copy=False)

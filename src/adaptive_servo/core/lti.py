@@ -71,8 +71,8 @@ def filter_response(b, a, f_hz, *, Ts):
         raise ValueError(f"f_hz must lie in [0, {0.5 / Ts:g}] Hz (Nyquist), got {f_hz!r}")
     b = finite_array("b", b)
     a = finite_array("a", a)
-    if b.ndim == 0 or a.ndim == 0 or b.shape[:-1] != a.shape[:-1]:
-        raise ValueError(f"b and a must be coefficient arrays with the same batch shape, "
+    if b.ndim == 0 or a.ndim == 0 or b.shape[:-1] != a.shape[:-1] or not (b.size and a.size):
+        raise ValueError(f"b and a must be nonempty coefficient arrays with one batch shape, "
                          f"got {b.shape} and {a.shape}")
     if np.any(a[..., 0] == 0):
         raise ValueError("a[0] must be nonzero (coefficients in powers of z^-1)")

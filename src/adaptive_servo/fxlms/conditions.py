@@ -48,7 +48,12 @@ def characteristic_coefficients(P, f_hz, Ts, *, mu, V, printed=False):
     wT = omega_T(f_hz, Ts)
     X = float(np.real(P))
     s2 = 1.0 if check_flag("printed", printed) else np.sin(wT) ** 2
-    return -2 + mu * V * V * X, 1 - mu * V * V * X + mu**2 * V**4 / 4 * s2 * abs(P) ** 2
+    m = np.float64(mu * V * V)             # numpy: an overflow is inf, not an exception
+    with np.errstate(over="ignore", invalid="ignore"):
+        a1, a2 = float(-2 + m * X), float(1 - m * X + m * m / 4 * s2 * abs(P) ** 2)
+    if not (np.isfinite(a1) and np.isfinite(a2)):
+        raise ValueError(f"mu V^2 = {mu * V * V!r} overflows (15): mu and V must keep it finite")
+    return a1, a2
 
 
 def mean_condition_exact(P, f_hz, Ts, *, mu, V):

@@ -253,7 +253,8 @@ def mode_for_lambda_star(lam, scenario, mode_index, *, damping=None, noise=True,
     if not lo < hi:
         raise ValueError(f"bracket_hz must be increasing, got {bracket_hz!r}")
 
-    fixed, lags = _fixed_parts(scenario, noise, 1 << 13), np.arange(2)  # modes only move
+    fixed = _fixed_parts(scenario, flag("noise", noise), 1 << 13)    # modes only move
+    lags = np.arange(2)
 
     def gap(f_hz):
         modes = list(scenario.modes)

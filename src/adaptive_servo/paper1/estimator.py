@@ -100,6 +100,9 @@ def bandpass(fc_hz, r, Ts):
     """
     K = bandpass_gain(fc_hz, r, Ts)
     w = 2 * np.pi * fc_hz * Ts
+    if not np.isfinite(K):                 # fc_hz near 0 or Nyquist: (12b) divides by ~0
+        raise ValueError(f"fc_hz = {fc_hz!r} is too close to 0 or Nyquist for (12b): its "
+                         f"gain K is {K!r}")
     return K * np.array([1.0, 0.0, -1.0]), np.array([1.0, -2 * r * np.cos(w), r * r])
 
 
@@ -127,7 +130,7 @@ def fir_output(x, lam):
 
 def frequency_hz(lam, Ts):
     """Frequency whose zero the filter (13) places at lambda: arccos(lambda)/(2 pi Ts), (22)."""
-    lam_arr = np.asarray(lam, float)
+    lam_arr = finite_array("lam", lam, check_finite=False)
     if np.any(~np.isfinite(lam_arr)) or np.any(np.abs(lam_arr) > 1):
         raise ValueError(f"lam must lie in [-1, 1], got {lam!r}")
     return np.arccos(lam_arr) / (2 * np.pi * positive("Ts", Ts))
@@ -136,7 +139,10 @@ def frequency_hz(lam, Ts):
 def lambda_of(f_hz, Ts):
     """lambda = cos(2 pi f Ts), eq. (22), the coefficient that nulls f_hz."""
     Ts = positive("Ts", Ts)
-    return np.cos(2 * np.pi * finite_array("f_hz", f_hz, ndim=(0, 1)) * Ts)
+    f = finite_array("f_hz", f_hz, ndim=(0, 1))
+    if np.any(f < 0) or np.any(f > 0.5 / Ts):       # above Nyquist: an aliased lambda
+        raise ValueError(f"f_hz must lie in [0, {0.5 / Ts:g}] Hz (Nyquist), got {f_hz!r:.60}")
+    return np.cos(2 * np.pi * f * Ts)
 
 
 def autocorrelation(x, max_lag=2):
@@ -175,8 +181,11 @@ def lambda_star(x):
 
 def lambda_star_from_tones(amplitudes, tones_hz, Ts):
     """Optimum lambda* of a sum of tones, eq. (21): sum a_i^2 cos(w_i Ts) / sum a_i^2."""
-    a2 = finite_array("amplitudes", amplitudes, ndim=1) ** 2
-    c = lambda_of(finite_array("tones_hz", tones_hz, ndim=1), Ts)
+    a2, Ts = finite_array("amplitudes", amplitudes, ndim=1) ** 2, positive("Ts", Ts)
+    tones = finite_array("tones_hz", tones_hz, ndim=1)
+    for i, f in enumerate(tones):
+        below_nyquist(f"tones_hz[{i}]", f, Ts)
+    c = lambda_of(tones, Ts)
     if a2.shape != c.shape:
         raise ValueError(f"amplitudes and tones_hz must have one shape, got {a2.shape} and {c.shape}")
     return float(np.sum(a2 * c) / np.sum(a2))

@@ -157,7 +157,10 @@ def plant(modes=DEFAULT_MODES, Ka=paper.KA, Ts=paper.TS, *, Td=paper.TD):
     """Sampled actuator P(z): model (5) through ZOH with computation delay Td, eq. (2)."""
     Ts = positive("Ts", Ts)
     check_modes(modes, Ts)
-    return discretize_with_delay(actuator(modes, Ka), Ts, Td)
+    P = discretize_with_delay(actuator(modes, Ka), Ts, Td)
+    if not all(np.isfinite(m).all() for m in (P.A, P.B, P.C)):
+        raise ValueError(f"Ka = {Ka!r} overflows the sampled plant (non-finite matrices)")
+    return P
 
 
 # --- controller: current estimator (3) + state feedback (4) ------------------------------
@@ -304,8 +307,9 @@ def fit_gain_and_delay(target_crossover_hz, target_pm_deg, modes=DEFAULT_MODES,
     """
     target_crossover_hz = positive("target_crossover_hz", target_crossover_hz)
     target_pm_deg = finite("target_pm_deg", target_pm_deg)
-    g_lo, g_hi = (positive(f"gain_range[{i}]", g) for i, g in enumerate(gain_range))
-    d_lo, d_hi = (finite(f"delay_range[{i}]", d) for i, d in enumerate(delay_range))
+    g_lo, g_hi = (positive(f"gain_range[{i}]", g)
+                  for i, g in enumerate(finite_vector("gain_range", gain_range, 2)))
+    d_lo, d_hi = finite_vector("delay_range", delay_range, 2)
     gain, delay = 1.0, 0.0
     for _ in range(count("iterations", iterations, 1, high=100)):
         gain = brentq(lambda k: crossover_hz(perturbed_loop(k, delay, modes))
