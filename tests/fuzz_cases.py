@@ -144,12 +144,13 @@ def _bad(kind, base, nyquist=None):
     return []                              # "skip": not fuzzed
 
 
-SCALARS = ("pos", "freq", "freqn", "real", "nonneg", "delay", "lam", "lamc", "lamn", "unit", "frac")
+SCALARS = ("pos", "freq", "freqn", "real", "nonneg", "delay", "lam", "lamc", "lamn", "unit",
+           "frac")
 
 
 def _edges(kind, base):
     """Unusual but valid values: they must work and give finite results."""
-    if kind in SCALARS and isinstance(base, (float, np.floating)) and not isinstance(base, bool):
+    if kind in SCALARS and isinstance(base, (float, np.floating)):
         out = [np.array(base)]             # a 0-d array
         if float(np.float32(base)) == float(base) or kind != "pos":
             out.append(np.float32(base))
