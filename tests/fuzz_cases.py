@@ -26,6 +26,8 @@ from adaptive_servo import (actuator, batched, bias, correction, diagrams, estim
 from adaptive_servo.core import loop  # noqa: F401 - Loop's home, "loop.Loop" in the table
 import adaptive_servo
 fixed_point = getattr(adaptive_servo, "fixed_point", None)   # on main since round 2 began
+measured = getattr(adaptive_servo, "measured", None)         # so are these two
+recipe = getattr(adaptive_servo, "recipe", None)
 from fuzz_table import NOT_FUZZED, SPEC, TS, obj  # noqa: F401 - re-exported for the test
 
 NAN, INF = float("nan"), float("inf")

@@ -414,6 +414,10 @@ from fuzz_table_fixed_point import FIXED_POINT, RECORDS_FIXED_POINT  # noqa: E40
 
 SPEC |= FIXED_POINT
 
+from fuzz_table_measured import MEASURED, RECORDS_MEASURED  # noqa: E402 - as fixed_point
+
+SPEC |= MEASURED
+
 # presentation only: the figure helpers (tests/test_bad_input.py exempts them too)
 PRESENTATION = {
     "plotting.use_book_style": "presentation only",
@@ -427,4 +431,4 @@ PRESENTATION = {
 NOT_FUZZED = dict(PRESENTATION)
 
 NOT_FUZZED |= NOT_FUZZED_RARE
-NOT_FUZZED |= RECORDS | RECORDS_FIXED_POINT
+NOT_FUZZED |= RECORDS | RECORDS_FIXED_POINT | RECORDS_MEASURED

@@ -41,6 +41,24 @@ KNOWN_GAPS = {
     "fixed_point.lms": {"outputs": ("plausible value",)},
     "fixed_point.peak_gain": {"n": ("another exception",)},
     "fixed_point.zero_input_tail": {"tail": ("another exception",)},
+    # the same for paper1/measured.py, paper1/recipe.py and correction.mode_peak (issue
+    # 25, on main meanwhile; table tests/fuzz_table_measured.py), found on main at 6fcd8fe
+    # with this branch's diff applied: Record checks none of its fields, start has no
+    # upper end, string and NaN arrays pass, warn is truth-tested, a notch with inf and
+    # Ts = 0 pass design_notches
+    "correction.mode_peak": {"warn": ("plausible value",)},
+    "measured.Record": {"Ts": ("numeric string accepted", "plausible value",
+                               "silent non-finite"),
+                        "pes": ("plausible value", "silent non-finite"),
+                        "start": ("numeric string accepted", "plausible value",
+                                  "silent non-finite")},
+    "measured.analyse": {"start": ("plausible value",)},
+    "measured.check_record": {"pes": ("plausible value",)},
+    "measured.controller_response": {"tones_hz": ("plausible value",)},
+    "measured.estimate_from_pes": {"start": ("plausible value",)},
+    "measured.estimate_from_response": {"response": ("plausible value",)},
+    "measured.plant_from_response": {"response": ("plausible value",)},
+    "recipe.design_notches": {"Ts": ("plausible value",), "notches": ("plausible value",)},
 }
 
 
