@@ -3,13 +3,14 @@ that names the argument.  The last test makes sure no public function is forgott
 
 import inspect
 
+import control
 import numpy as np
 import pytest
 
 from adaptive_servo import margins, correction, ieej, population, tracking
 from adaptive_servo import (actuator, batched, estimator, experiment, fleet, fxlms, hdd, lti, notch, paper,
                             plotting, report, theorem)
-from adaptive_servo import bias
+from adaptive_servo import Loop, bias
 from adaptive_servo import rare, scale
 
 from fuzz_table import PRESENTATION  # noqa: E402 - the figure helpers, exempt in both
@@ -25,6 +26,11 @@ ONE = np.array([7400.0])
 RARE_POP = rare.Population()
 RARE_X = RARE_POP.sample(4, np.random.default_rng(0))
 
+_SS = control.ss(L)
+NAN_L = control.ss(_SS.A * NAN, _SS.B, _SS.C, _SS.D, TS)
+INF_C = control.ss(control.ss(hdd.controller()).A, control.ss(hdd.controller()).B * np.inf,
+                   control.ss(hdd.controller()).C, control.ss(hdd.controller()).D, TS)
+
 # (function, args, kwargs, exception, fragment of the message)
 CASES = [
     # margins, batched, the default systems, (b, a) -> system
@@ -32,7 +38,7 @@ CASES = [
     (actuator.zoh_with_delay, (np.zeros((1, 2, 2)), np.zeros((1, 2, 1)), TS), {"Td": TS}, ValueError,
      "Td must lie in"),
     (actuator.sampled, ([[7400.0]], [[0.03]], -1.0), {"Ts": TS, "Td": 0.0}, ValueError, "Ka must be > 0"),
-    (margins.margins, (hdd.actuator(),), {}, ValueError, "loop must be discrete"),
+    (margins.margins, (hdd.actuator(),), {}, ValueError, "L must be discrete"),
     (margins.gain_crossovers_hz, (hdd.open_loop(), -1.0), {}, ValueError, "f_min_hz must lie in"),
     (hdd.default_controller, (-1.0,), {}, ValueError, "Ts must be > 0"),
     (hdd.default_plant, (((7400.0, -0.1),),), {}, ValueError, "modes\\[0\\] damping must be > 0"),
@@ -70,6 +76,14 @@ CASES = [
     (margins.phase_crossovers_hz, (hdd.actuator(),), {}, ValueError, "loop must be discrete"),
     (margins.gain_margin_db, (hdd.actuator(),), {}, ValueError, "loop must be discrete"),
     (hdd.peak_gain_db, (L, 8000.0, 7000.0), {}, ValueError, "f_hi_hz must exceed f_lo_hz"),
+    # a NaN or inf matrix is refused by the shared system check (issue 24, item 8)
+    (hdd.peak_gain_db, (NAN_L, 5000.0, 9000.0), {}, ValueError,
+     r"loop must have finite matrices .*loop\.A"),
+    (margins.margins, (control.tf([1.0, np.inf], [1.0, 0.5], TS),), {}, ValueError,
+     r"L must have finite matrices .*L\.num"),
+    (Loop, (NAN_L, hdd.controller()), {}, ValueError, r"plant must have finite matrices"),
+    (Loop, (hdd.plant(), INF_C), {}, ValueError, r"controller must have finite matrices .*\.B"),
+    (lti.response_hz, (NAN_L, 100.0), {}, ValueError, r"sys must have finite matrices"),
     (hdd.peak_gain_db, (L, 7000.0, 12000.0), {}, ValueError, "f_hi_hz must lie in"),
     (hdd.blended_eq2, (-1.0,), {}, ValueError, "c must lie in"),
     (hdd.controller, (), {"estimator_model": (1.0, 2.0)}, ValueError, "estimator_model must be"),
@@ -84,7 +98,7 @@ CASES = [
     (lti.filter_response, ([1.0], [1.0], 2e4), {"Ts": TS}, ValueError, "f_hz must lie in"),
     (lti.filter_response, ([1.0], [0.0, 1.0], 100.0), {"Ts": TS}, ValueError, "a\\[0\\] must be nonzero"),
     (lti.filter_response, (np.ones((2, 3)), np.ones((3, 3)), 100.0), {"Ts": TS}, ValueError,
-     "the same batch shape"),
+     "with one batch shape"),
     (lti.zoh, (hdd.actuator(), -1.0), {}, ValueError, "Ts must be > 0"),
     (lti.simulate, (L, [1.0, np.nan]), {}, ValueError, "u must contain only finite"),
     (lti.simulate, (hdd.actuator(), np.ones(4)), {}, ValueError, "sys must be discrete"),
@@ -214,15 +228,15 @@ CASES = [
     (fxlms.eq9_floquet_radius, (1.0, 48.0, T2), {"mu": 0.1, "V": -1.0}, ValueError, "V must be > 0"),
     (fxlms.eq9_mu_limit, (1.0, 48.0, T2), {"lo": 1.0, "hi": 0.5}, ValueError, "hi must exceed lo"),
     (fxlms.exact_mu_limit, (GU, GB, 48.0), {"points_per_decade": 0}, ValueError,
-     "points_per_decade must be an integer >= 1"),
+     r"points_per_decade must be an integer in \[1, 10000\]"),
     (fxlms.floquet_radii, (GU, GB, 48.0), {"mus": [0.1, -0.1]}, ValueError, "mus must be > 0"),
-    (fxlms.convergence_map, (GU, GD, 48.0), {"phases_deg": [0.0], "mu_v2": [-1.0]}, ValueError, "mu_v2 must contain only step sizes > 0"),
+    (fxlms.convergence_map, (GU, GD, 48.0), {"phases_deg": [0.0], "mu_v2": [-1.0]}, ValueError, r"mu_v2 must hold step sizes > 0"),
     (fxlms.fit_fir, ([10.0, 20.0], [1.0], 2), {"Ts": T2}, ValueError, "H must have the shape of f_hz"),
-    (fxlms.fit_fir, ([10.0], [1.0], -1), {"Ts": T2}, ValueError, "order must be >= 0"),
-    (fxlms.fit_iir, ([10.0], [1.0], -1), {"na": 1, "Ts": T2}, ValueError, "nb and na must be integers >= 0"),
+    (fxlms.fit_fir, ([10.0], [1.0], -1), {"Ts": T2}, ValueError, r"order must be an integer in \[0, 1000\]"),
+    (fxlms.fit_iir, ([10.0], [1.0], -1), {"na": 1, "Ts": T2}, ValueError, r"nb and na must be integers in \[0, 1000\]"),
     (fxlms.convergence_time_s, ([1.0, 0.5], T2, 1.5), {}, ValueError, "level must lie in \\(0, 1\\)"),
     (fxlms.growth_steps, ([1.0, NAN],), {}, ValueError, "eps_norm must contain only finite"),
-    (bias.expected_autocorrelation, (experiment.MODE1, -1), {}, ValueError, "lags must be an integer >= 0"),
+    (bias.expected_autocorrelation, (experiment.MODE1, -1), {}, ValueError, r"lags must be an integer in \[0, 1000000\]"),
     (bias.simulate_open_loop, (experiment.MODE1, 100), {"settle": 200}, ValueError, "settle must be an integer in"),
     (bias.mode_for_lambda_star, (1.5, experiment.MODE1, 0), {}, ValueError, "lam must lie in"),
     (bias.mode_for_lambda_star, (-0.4, experiment.MODE1, 0), {"bracket_hz": (8000.0, 7000.0)}, ValueError,

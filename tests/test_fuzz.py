@@ -1,43 +1,96 @@
-"""Our own fuzz campaign (issue 16): every public function, per parameter kind, gets
-generated bad inputs (NaN, inf, out-of-range, numeric strings, wrong types and shapes,
-continuous, MIMO or mis-sampled systems) and valid edge inputs (float32, read-only,
-Fortran-ordered arrays, lambda = +-1, a TransferFunction for a StateSpace).
+"""Our own fuzz campaign (issues 16 and 24): every public callable (functions, classes,
+methods and properties, fuzz_cases.public_callables) gets generated bad inputs per
+parameter kind (NaN, inf, out-of-range, numeric strings, wrong types and shapes; NaN,
+continuous, MIMO or mis-sampled systems; an unstable loop, a Fleet for plants, a
+Mixture for a Population, a Scenario with a tone above Nyquist; truth-tested flags;
+True, 0 and 10^12 as counts; negative or float seeds and a RandomState for a Generator;
+frequencies at and just above Nyquist; descending grids) and valid edge inputs
+(float32 and 0-d scalars, numpy ints, read-only and Fortran-ordered arrays, a
+TransferFunction for a StateSpace), each call under a watchdog (fuzz_cases.LIMIT_S).
 
-Each function gets every value of its kinds' fixed lists (a costly one every cost-th)
-and generated reals from the bad region of its scalar kinds.  The contract: bad input raises ValueError (TypeError for a wrong type) and never another
-exception, a silent NaN/inf or a plausible value; valid edges work and stay finite.  The
-table and the generator live in tests/fuzz_cases.py; benchmarks/fuzz_report.py tallies
-the same calls.  KNOWN_GAPS lists what is not yet fixed, parameter by parameter, so the
-test holds the line on everything else; remove an entry when it is fixed.
+The contract: bad input raises ValueError or TypeError and never another exception,
+a silent NaN/inf, a plausible value or a hang; valid edges work and stay finite.  A
+message names the argument only as a whole word.  The table and the generator live
+in tests/fuzz_cases.py; benchmarks/fuzz_report.py tallies the same calls.  KNOWN_GAPS
+lists what is not yet fixed, parameter by parameter, so the test holds the line on
+everything else; remove an entry when it is fixed.
 """
-
-import inspect
 
 import pytest
 
 import fuzz_cases as fc
-from test_bad_input import _public_functions
 
 BROKEN = {"another exception", "silent non-finite", "plausible value",
-          "numeric string accepted", "edge failed"}
+          "numeric string accepted", "hang", "edge failed"}
 MIN_CALLS = 3000
 
-# what is not yet fixed, {"module.function": {"param": (rows, ...)}}: empty since
-# estimator.py's counts, amplitude, step size, records and lambda range are checked
-KNOWN_GAPS = {}
+# what is not yet fixed, {"module.function": {"param": (rows, ...)}}: remove an entry
+# when it is fixed.  These are in paper1/experiment.py and paper1/correction.py, which
+# the fix of issue 24's items 5 and 10 (an unstable loop, the engineer's path) rewrites:
+# an unstable Loop is not refused, n has no size limit, with_interior is truth-tested,
+# a Scenario takes a tone at or above Nyquist
+KNOWN_GAPS = {
+    "experiment.Scenario": {"tones_hz": ("plausible value",)},
+    "experiment.closed_loop_pes": {"loop": ("plausible value",)},
+    "experiment.settle_samples": {"loop": ("plausible value",), "n": ("plausible value",)},
+    "experiment.noise_to_pes": {"n": ("another exception",)},
+    "correction.corrected_from_pes": {"with_interior": ("plausible value",)},
+    # paper1/fixed_point.py came to main while this round was written on a branch (its
+    # table, tests/fuzz_table_fixed_point.py, is used once merged): outputs is truth-
+    # tested, n and tail have no size limit
+    "fixed_point.lms": {"outputs": ("plausible value",)},
+    "fixed_point.peak_gain": {"n": ("another exception",)},
+    "fixed_point.zero_input_tail": {"tail": ("another exception",)},
+    # the same for paper1/measured.py, paper1/recipe.py and correction.mode_peak (issue
+    # 25, on main meanwhile; table tests/fuzz_table_measured.py), found on main at 6fcd8fe
+    # with this branch's diff applied: Record checks none of its fields, start has no
+    # upper end, string and NaN arrays pass, warn is truth-tested, a notch with inf and
+    # Ts = 0 pass design_notches
+    "correction.mode_peak": {"warn": ("plausible value",)},
+    "measured.Record": {"Ts": ("numeric string accepted", "plausible value",
+                               "silent non-finite"),
+                        "pes": ("plausible value", "silent non-finite"),
+                        "start": ("numeric string accepted", "plausible value",
+                                  "silent non-finite")},
+    "measured.analyse": {"start": ("plausible value",)},
+    "measured.check_record": {"pes": ("plausible value",)},
+    "measured.controller_response": {"tones_hz": ("plausible value",)},
+    "measured.estimate_from_pes": {"start": ("plausible value",)},
+    "measured.estimate_from_response": {"response": ("plausible value",)},
+    "measured.plant_from_response": {"response": ("plausible value",)},
+    "recipe.design_notches": {"Ts": ("plausible value",), "notches": ("plausible value",)},
+}
 
 
-def test_every_public_function_has_a_parameter_kind_table():
-    public = set(_public_functions())
+def test_every_public_callable_has_a_parameter_kind_table():
+    """Functions, classes, methods and properties: each has an entry or a reason."""
+    public = set(fc.public_callables())
     missing = sorted(public - set(fc.SPEC) - set(fc.NOT_FUZZED))
-    assert not missing, f"public functions without a fuzz entry in fuzz_cases.SPEC: {missing}"
-    assert not sorted(set(fc.SPEC) - public), "SPEC names functions that no longer exist"
+    assert not missing, f"public callables without a fuzz entry in fuzz_cases.SPEC: {missing}"
+    assert not sorted(set(fc.SPEC) - public), "SPEC names callables that no longer exist"
     untyped = []
     for qual, spec in fc.SPEC.items():
-        params = inspect.signature(fc.function(qual)).parameters.values()
+        params = fc.signature(qual).parameters.values()
         untyped += [f"{qual}({p.name})" for p in params
-                    if p.kind is not p.VAR_KEYWORD and p.name not in spec["kinds"]]
+                    if p.kind not in (p.VAR_KEYWORD, p.VAR_POSITIONAL)
+                    and p.name not in spec["kinds"]]
     assert not untyped, f"parameters without a kind: {untyped}"
+
+
+def test_a_message_names_the_argument_as_a_word():
+    assert fc.names("n must be an integer >= 1, got 0", "n")
+    assert fc.names("notches[0] b must be finite", "notches")
+    assert not fc.names("an integer is needed", "n")
+    assert not fc.names("f1_hz must be > 0", "f_hz")
+    assert not fc.names("Gu_hat.dt must equal", "Gu")
+
+
+def test_a_slow_call_is_a_hang():
+    import time
+    with pytest.raises(fc.Hang):
+        fc.timed_call(lambda: time.sleep(5), {}, limit=0.2)
+    assert fc.timed_call(lambda: 3, {}, limit=0.2) == 3          # the alarm is off again
+    time.sleep(0.3)
 
 
 @pytest.fixture(scope="module")

@@ -12,8 +12,13 @@ import numpy as np
 __all__ = [
     "StepSizeWarning", "finite", "positive", "positive_array", "in_range",
     "below_nyquist", "finite_array", "count", "finite_complex", "complex_array",
-    "system", "filter_pair", "finite_vector", "notch_list", "instance", "check_modes"
+    "system", "filter_pair", "finite_vector", "notch_list", "instance", "check_modes",
+    "MAX_SIZE", "flag", "generator", "text", "as_array", "sequence"
 ]
+
+MAX_SIZE = 10**8
+"""The largest count of samples, points or iterations a call takes (10^8 float64 are
+800 MB): a larger one is a ValueError, not a MemoryError or an hour of work."""
 
 
 class StepSizeWarning(UserWarning):
@@ -26,6 +31,9 @@ def finite(name, value):
     if isinstance(value, (str, bytes)):
         # float("19008") would succeed: a number typed as text is a mistake upstream
         raise TypeError(f"{name} must be a real number, got the string {value!r}")
+    if isinstance(value, (bool, np.bool_)):
+        # float(True) is 1.0: a flag passed for a number is a mistake upstream too
+        raise TypeError(f"{name} must be a real number, got the bool {value!r}")
     try:
         x = float(value)
     except (TypeError, ValueError):
@@ -65,7 +73,7 @@ def in_range(name, value, low, *, high, low_open=False, high_open=False):
 
 def below_nyquist(name, f_hz, Ts):
     """A frequency in Hz strictly between 0 and the Nyquist frequency 1/(2 Ts)."""
-    nyquist = 0.5 / Ts
+    nyquist = 0.5 / positive("Ts", Ts)
     return in_range(name, f_hz, 0.0, high=nyquist, low_open=True, high_open=True)
 
 
@@ -79,10 +87,21 @@ def finite_array(name, values, *, ndim=None, check_finite=True):
     return _numeric_array(name, values, float, ndim, check_finite)
 
 
+def as_array(name, values):
+    """``np.asarray(values)``; a ragged list (rows of different lengths) is a ValueError
+    naming the argument, not numpy's "inhomogeneous shape"."""
+    try:
+        return np.asarray(values)
+    except ValueError:
+        raise ValueError(f"{name} must be a rectangular array (rows of one length), got "
+                         f"{values!r:.60}") from None
+
+
 def _numeric_array(name, values, dtype, ndim, check_finite):
     """The shared body of :func:`finite_array` (float) and :func:`complex_array`."""
-    arr = np.asarray(values)
-    kinds, what = ("biufc", "a numeric") if dtype is complex else ("biuf", "a real numeric")
+    arr = as_array(name, values)
+    # no bool: True is a flag, not the number 1 (a mask is no array of numbers either)
+    kinds, what = ("iufc", "a numeric") if dtype is complex else ("iuf", "a real numeric")
     if arr.dtype.kind not in kinds:
         raise TypeError(f"{name} must be {what} array, got dtype {arr.dtype}")
     arr = arr.astype(dtype, copy=False)
@@ -101,6 +120,8 @@ def _numeric_array(name, values, dtype, ndim, check_finite):
 def count(name, value, low=0, *, high=None):
     """An integer in [low, high] (high None: no upper end); 2.5, inf or "3" are errors,
     not silently truncated."""
+    if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf":
+        value = value.item()               # a 0-d array holds one number: take it
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer, float,
                                                                       np.floating)):
         raise TypeError(f"{name} must be an integer, got {value!r}")
@@ -111,6 +132,38 @@ def count(name, value, low=0, *, high=None):
     if n < low or (high is not None and n > high):
         raise ValueError(f"{name} must be an integer {span}, got {value!r}")
     return n
+
+
+def flag(name, value):
+    """``value`` as a bool if it is one (``bool`` or ``numpy.bool_``): 0, 1, None or a
+    string such as 'no' is a TypeError, never truth-tested."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"{name} must be True or False, got {value!r:.60}")
+    return bool(value)
+
+
+def generator(name, rng):
+    """A ``numpy.random.Generator`` (a seed or a legacy RandomState is a TypeError:
+    make one with ``numpy.random.default_rng(seed)``)."""
+    if not isinstance(rng, np.random.Generator):
+        raise TypeError(f"{name} must be a numpy.random.Generator (numpy.random."
+                        f"default_rng(seed)), got {type(rng).__name__}")
+    return rng
+
+
+def sequence(name, value):
+    """``value`` as a tuple: a list, tuple, array or other iterable (a string or a
+    scalar is a TypeError)."""
+    if isinstance(value, (str, bytes)) or not hasattr(value, "__iter__"):
+        raise TypeError(f"{name} must be a sequence, got {value!r:.60}")
+    return tuple(value)
+
+
+def text(name, value):
+    """A string (a label, a name, a source)."""
+    if not isinstance(value, str):
+        raise TypeError(f"{name} must be a string, got {value!r:.60}")
+    return value
 
 
 def finite_complex(name, value, *, nonzero=False):
@@ -144,9 +197,25 @@ def system(name, sys, Ts=None, *, siso=True):
     if siso and (sys.ninputs != 1 or sys.noutputs != 1):
         raise ValueError(f"{name} must be SISO, got {sys.ninputs} inputs and "
                          f"{sys.noutputs} outputs")
+    _finite_system(name, sys)
     if Ts is not None and not np.isclose(float(dt), Ts, rtol=1e-9, atol=0.0):
         raise ValueError(f"{name}.dt must equal Ts = {Ts!r}, got {dt!r}")
     return float(dt)
+
+
+def _finite_system(name, sys):
+    """NaN or inf in a system's matrices (or its coefficients) is refused: every
+    response, margin and pole computed from it would be NaN or a LinAlgError."""
+    if isinstance(sys, control.StateSpace):
+        parts = (("A", sys.A), ("B", sys.B), ("C", sys.C), ("D", sys.D))
+    else:
+        parts = (("num", np.concatenate([np.ravel(c) for row in sys.num for c in row])),
+                 ("den", np.concatenate([np.ravel(c) for row in sys.den for c in row])))
+    for label, m in parts:
+        m = np.asarray(m)
+        if m.dtype.kind not in "biufc" or not np.isfinite(m).all():
+            raise ValueError(f"{name} must have finite matrices (no NaN or inf), got "
+                             f"non-finite entries in {name}.{label}")
 
 
 def filter_pair(name, pair):

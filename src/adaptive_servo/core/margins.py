@@ -102,6 +102,7 @@ def margins(L, f_min_hz=10.0):
     """:class:`Margins` of the discrete SISO loop gain ``L`` (python-control system with
     its own ``dt``), scanned from ``f_min_hz`` to Nyquist; ValueError if abs(L) never
     falls through 1 there."""
+    system("L", L)                      # named as the caller wrote it (_grid says loop)
     Ts, f, Lf = _grid(L, f_min_hz)
     down, every = _gain_brackets(Lf)
     if down.size == 0:
@@ -121,11 +122,13 @@ def margins(L, f_min_hz=10.0):
 
 def crossover_hz(loop, f_min_hz=10.0):
     """Lowest gain-crossover frequency of L: first f where abs(L) falls through 1."""
+    system("loop", loop)                # named as the caller wrote it
     return margins(loop, f_min_hz).crossover_hz
 
 
 def phase_margin_deg(loop, f_min_hz=10.0):
     """Phase margin: angle of -L at the (lowest) gain crossover, in degrees."""
+    system("loop", loop)                # named as the caller wrote it
     return margins(loop, f_min_hz).phase_margin_deg
 
 
@@ -138,6 +141,7 @@ def phase_crossovers_hz(loop, f_min_hz=10.0):
 
 def gain_crossovers_hz(loop, f_min_hz=10.0):
     """Every frequency where abs(L) passes through 1, in either direction."""
+    system("loop", loop)                # named as the caller wrote it
     return np.array(margins(loop, f_min_hz).gain_crossovers_hz)
 
 
@@ -148,6 +152,7 @@ def gain_margin_db(loop, f_min_hz=10.0):
     Paper 1's loop (3)/(4) also crosses -180 deg below crossover (integral action of the
     bias estimate); that lower, gain-reduction margin is not what this function returns.
     """
+    system("loop", loop)                # named as the caller wrote it
     return margins(loop, f_min_hz).gain_margin_db
 
 

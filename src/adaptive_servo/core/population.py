@@ -17,7 +17,8 @@ import control
 import numpy as np
 
 from ..kernels.fleet import plant_rows
-from ..base.checks import finite_array, in_range, instance, positive, system
+from ..base.checks import (MAX_SIZE, as_array, complex_array, count, finite_array, in_range, instance,
+                           positive, system)
 from .lti import ss_arrays
 
 __all__ = ["ModalPlants", "from_modal_sum", "from_product", "response", "state_space",
@@ -42,6 +43,10 @@ class ModalPlants:
     Td: float = 0.0
 
     def __post_init__(self):
+        for name in ("rigid", "integrator"):
+            finite_array(name, getattr(self, name))
+        for name in ("poles", "residues"):
+            complex_array(name, getattr(self, name))
         n = np.shape(self.rigid)[0] if np.ndim(self.rigid) == 1 else -1
         if n < 1 or np.shape(self.integrator) != (n,) or np.shape(self.poles) != np.shape(self.residues) \
                 or np.ndim(self.poles) != 2 or np.shape(self.poles)[0] != n:
@@ -58,12 +63,12 @@ class ModalPlants:
 
     def subset(self, n):
         """The first ``n`` drives."""
-        n = int(in_range("n", n, 1, high=len(self)))
-        return self.rows(0, n)
+        return self.rows(0, count("n", n, 1, high=len(self)))
 
     def rows(self, start, stop):
         """Drives ``start`` to ``stop - 1`` (a chunk of the population)."""
-        sl = slice(int(start), int(stop))
+        start = count("start", start, 0, high=len(self) - 1)
+        sl = slice(start, count("stop", stop, start + 1, high=MAX_SIZE))   # may pass the end
         return ModalPlants(self.rigid[sl], self.integrator[sl], self.poles[sl],
                            self.residues[sl], self.Ts, self.Td)
 
@@ -226,6 +231,7 @@ def state_space(plants):
 
 def check_controller(controller, Ts):
     """A control system must be discrete at the plants' sampling period."""
+    Ts = positive("Ts", Ts)
     if isinstance(controller, (control.StateSpace, control.TransferFunction)):
         dt = system("controller", controller)
         if not np.isclose(dt, Ts, rtol=1e-9, atol=0.0):
@@ -257,6 +263,8 @@ def _controller_arrays(controller, n):
 def series_with_filters(controller, b, a, *, n):
     """The controller followed by one filter (b, a) per drive (shape (drives, order + 1)),
     as batched (A, B, C, D): the controller and notches of a whole fleet."""
+    n = count("n", n, 1, high=MAX_SIZE)
+    b, a = finite_array("b", b, ndim=(1, 2)), finite_array("a", a, ndim=(1, 2))
     Ak, Bk, Ck, Dk = _controller_arrays(controller, n)
     b = np.broadcast_to(finite_array("b", b), (n, np.shape(b)[-1])).astype(float)
     a = np.broadcast_to(finite_array("a", a), (n, np.shape(a)[-1])).astype(float)
@@ -265,10 +273,11 @@ def series_with_filters(controller, b, a, *, n):
     a = np.pad(a, ((0, 0), (0, order + 1 - a.shape[1]))) / a[:, :1]
     # controllable canonical form of each filter
     An = np.zeros((n, order, order))
-    An[:, 0, :] = -a[:, 1:]
     An[:, np.arange(1, order), np.arange(order - 1)] = 1.0
     Bn = np.zeros((n, order))
-    Bn[:, 0] = 1.0
+    if order:                            # an order-0 filter is a gain: no state
+        An[:, 0, :] = -a[:, 1:]
+        Bn[:, 0] = 1.0
     Cn = b[:, 1:] - b[:, :1] * a[:, 1:]
     Dn = b[:, 0]
     q = Ak.shape[1]
@@ -319,7 +328,7 @@ def closed_loop(plant_arrays, controller):
 
 def _square_batch(M):
     """``M`` as a finite numeric batch of square matrices (n, m, m), or a named error."""
-    M = np.asarray(M)
+    M = as_array("M", M)
     if M.dtype.kind not in "biufc":
         raise TypeError(f"M must be a numeric batch of square matrices, got dtype {M.dtype}")
     if M.ndim != 3 or M.shape[1] != M.shape[2] or not np.isfinite(M).all():

@@ -15,8 +15,8 @@ import numpy as np
 
 from ..base import cache
 from ..kernels.lms import lms_rows
-from ..base.checks import (StepSizeWarning, below_nyquist, count, finite_array, in_range,
-                      positive, positive_array)
+from ..base.checks import (MAX_SIZE, StepSizeWarning, as_array, below_nyquist, count,
+                           finite_array, in_range, positive, positive_array)
 
 __all__ = [
     "excitation", "bandpass_gain", "bandpass", "fir_filter", "fir_output",
@@ -52,7 +52,7 @@ def excitation(tones_hz, Ts, n, *, amplitude=1.0, phases=None):
     tones = np.atleast_1d(finite_array("tones_hz", tones_hz, ndim=1))
     for i, f in enumerate(tones):
         below_nyquist(f"tones_hz[{i}]", f, Ts)
-    n = count("n", n, 1)
+    n = count("n", n, 1, high=MAX_SIZE)
     phases = np.zeros_like(tones) if phases is None else finite_array("phases", phases, ndim=1)
     if phases.shape != tones.shape:
         raise ValueError(f"phases must have the shape of tones_hz {tones.shape}, got {phases.shape}")
@@ -100,6 +100,9 @@ def bandpass(fc_hz, r, Ts):
     """
     K = bandpass_gain(fc_hz, r, Ts)
     w = 2 * np.pi * fc_hz * Ts
+    if not np.isfinite(K):                 # fc_hz near 0 or Nyquist: (12b) divides by ~0
+        raise ValueError(f"fc_hz = {fc_hz!r} is too close to 0 or Nyquist for (12b): its "
+                         f"gain K is {K!r}")
     return K * np.array([1.0, 0.0, -1.0]), np.array([1.0, -2 * r * np.cos(w), r * r])
 
 
@@ -127,7 +130,7 @@ def fir_output(x, lam):
 
 def frequency_hz(lam, Ts):
     """Frequency whose zero the filter (13) places at lambda: arccos(lambda)/(2 pi Ts), (22)."""
-    lam_arr = np.asarray(lam, float)
+    lam_arr = finite_array("lam", lam, check_finite=False)
     if np.any(~np.isfinite(lam_arr)) or np.any(np.abs(lam_arr) > 1):
         raise ValueError(f"lam must lie in [-1, 1], got {lam!r}")
     return np.arccos(lam_arr) / (2 * np.pi * positive("Ts", Ts))
@@ -136,7 +139,10 @@ def frequency_hz(lam, Ts):
 def lambda_of(f_hz, Ts):
     """lambda = cos(2 pi f Ts), eq. (22), the coefficient that nulls f_hz."""
     Ts = positive("Ts", Ts)
-    return np.cos(2 * np.pi * finite_array("f_hz", f_hz, ndim=(0, 1)) * Ts)
+    f = finite_array("f_hz", f_hz, ndim=(0, 1))
+    if np.any(f < 0) or np.any(f > 0.5 / Ts):       # above Nyquist: an aliased lambda
+        raise ValueError(f"f_hz must lie in [0, {0.5 / Ts:g}] Hz (Nyquist), got {f_hz!r:.60}")
+    return np.cos(2 * np.pi * f * Ts)
 
 
 def autocorrelation(x, max_lag=2):
@@ -175,8 +181,11 @@ def lambda_star(x):
 
 def lambda_star_from_tones(amplitudes, tones_hz, Ts):
     """Optimum lambda* of a sum of tones, eq. (21): sum a_i^2 cos(w_i Ts) / sum a_i^2."""
-    a2 = finite_array("amplitudes", amplitudes, ndim=1) ** 2
-    c = lambda_of(finite_array("tones_hz", tones_hz, ndim=1), Ts)
+    a2, Ts = finite_array("amplitudes", amplitudes, ndim=1) ** 2, positive("Ts", Ts)
+    tones = finite_array("tones_hz", tones_hz, ndim=1)
+    for i, f in enumerate(tones):
+        below_nyquist(f"tones_hz[{i}]", f, Ts)
+    c = lambda_of(tones, Ts)
     if a2.shape != c.shape:
         raise ValueError(f"amplitudes and tones_hz must have one shape, got {a2.shape} and {c.shape}")
     return float(np.sum(a2 * c) / np.sum(a2))
@@ -247,12 +256,12 @@ def lms(x, mu, lam0=0.0, *, every=1, final_only=False, out=None):
         every ``every``-th of them, or only the final value.
     """
     x = finite_array("x", x, ndim=(1, 2), check_finite=False)
-    if np.ndim(mu) != 0 or np.asarray(mu).dtype.kind not in "biuf":
+    if np.ndim(as_array("mu", mu)) != 0 or np.asarray(mu).dtype.kind not in "biuf":
         # float() would take a 0-d string array or a 1-element list as a step size
         raise TypeError(f"mu must be one real number, got {mu!r:.60}")
     mu = positive("mu", mu)
     lam0 = in_range("lam0", lam0, -1.0, high=1.0)
-    every = count("every", every, 1)
+    every = count("every", every, 1, high=MAX_SIZE)     # every > n: an empty record
     if not isinstance(final_only, (bool, np.bool_)):
         raise TypeError(f"final_only must be True or False, got {final_only!r:.60}")
     if out is not None and final_only:

@@ -96,6 +96,7 @@ def discretize_with_delay(sys, Ts, Td):
     Returns a ``control.StateSpace`` with ``dt=Ts``.
     """
     sys = control.ss(sys)
+    Ts = positive("Ts", Ts)             # a Python float: python-control takes no float32 dt
     Phi, Gamma0, Gamma1 = delay_matrices(sys, Ts, Td)
     C, D = np.asarray(sys.C, float), np.asarray(sys.D, float)
     if Td == 0:
@@ -156,7 +157,10 @@ def plant(modes=DEFAULT_MODES, Ka=paper.KA, Ts=paper.TS, *, Td=paper.TD):
     """Sampled actuator P(z): model (5) through ZOH with computation delay Td, eq. (2)."""
     Ts = positive("Ts", Ts)
     check_modes(modes, Ts)
-    return discretize_with_delay(actuator(modes, Ka), Ts, Td)
+    P = discretize_with_delay(actuator(modes, Ka), Ts, Td)
+    if not all(np.isfinite(m).all() for m in (P.A, P.B, P.C)):
+        raise ValueError(f"Ka = {Ka!r} overflows the sampled plant (non-finite matrices)")
+    return P
 
 
 # --- controller: current estimator (3) + state feedback (4) ------------------------------
@@ -178,6 +182,8 @@ def controller(estimator_gains=paper.ESTIMATOR_GAINS, feedback_gains=paper.FEEDB
     a triple ``(Phi, Gamma0, Gamma1)`` of shapes (3, 3), (3, 1), (3, 1) uses those
     (for example :func:`blended_eq2`).
     """
+    Ka, Ts = positive("Ka", Ka), positive("Ts", Ts)       # Python floats (float32 too)
+    Td = in_range("Td", Td, 0.0, high=Ts, high_open=True)
     gains_l = finite_vector("estimator_gains", estimator_gains, 3)     # (l1, l2, l3)
     kx, kv = finite_vector("feedback_gains", feedback_gains, 2)
     if isinstance(estimator_model, str) and estimator_model == "derived":
@@ -301,10 +307,11 @@ def fit_gain_and_delay(target_crossover_hz, target_pm_deg, modes=DEFAULT_MODES,
     """
     target_crossover_hz = positive("target_crossover_hz", target_crossover_hz)
     target_pm_deg = finite("target_pm_deg", target_pm_deg)
-    g_lo, g_hi = (positive(f"gain_range[{i}]", g) for i, g in enumerate(gain_range))
-    d_lo, d_hi = (finite(f"delay_range[{i}]", d) for i, d in enumerate(delay_range))
+    g_lo, g_hi = (positive(f"gain_range[{i}]", g)
+                  for i, g in enumerate(finite_vector("gain_range", gain_range, 2)))
+    d_lo, d_hi = finite_vector("delay_range", delay_range, 2)
     gain, delay = 1.0, 0.0
-    for _ in range(count("iterations", iterations, 1)):
+    for _ in range(count("iterations", iterations, 1, high=100)):
         gain = brentq(lambda k: crossover_hz(perturbed_loop(k, delay, modes))
                       - target_crossover_hz, g_lo, g_hi, xtol=1e-14)
         delay = brentq(lambda d: phase_margin_deg(perturbed_loop(gain, d, modes))
@@ -352,7 +359,7 @@ def peak_gain_db(loop, f_lo_hz, f_hi_hz, *, n=2000):
     f_hi_hz = below_nyquist("f_hi_hz", f_hi_hz, loop.dt)
     if f_hi_hz <= f_lo_hz:
         raise ValueError(f"f_hi_hz must exceed f_lo_hz, got [{f_lo_hz:g}, {f_hi_hz:g}]")
-    f = np.linspace(f_lo_hz, f_hi_hz, count("n", n, 2))
+    f = np.linspace(f_lo_hz, f_hi_hz, count("n", n, 2, high=10**6))
     g = 20 * np.log10(np.abs(response_hz(loop, f)))
     i = int(np.argmax(g))
     return float(g[i]), float(f[i])

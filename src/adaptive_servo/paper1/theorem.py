@@ -125,8 +125,14 @@ def y_star_bound(amplitudes, tones_hz, f_r_hz, *, Ts):
 
 def y_star_bound_exact(amplitudes, tones_hz, lam_star, *, Ts):
     """(46) with lambda* itself in place of cos(w_r Ts): sum 2abs(a_i)abs(cos(w_i Ts) - lambda*)."""
-    a = finite_array("amplitudes", amplitudes, ndim=1)
-    w = 2 * np.pi * finite_array("tones_hz", tones_hz, ndim=1) * positive("Ts", Ts)
+    a, Ts = finite_array("amplitudes", amplitudes, ndim=1), positive("Ts", Ts)
+    tones = finite_array("tones_hz", tones_hz, ndim=1)
+    if tones.shape != a.shape:
+        raise ValueError(f"amplitudes and tones_hz must have one shape, got {a.shape} and "
+                         f"{tones.shape}")
+    for i, f in enumerate(tones):
+        below_nyquist(f"tones_hz[{i}]", f, Ts)
+    w = 2 * np.pi * tones * Ts
     lam_star = in_range("lam_star", lam_star, -1.0, high=1.0)
     return float(np.sum(2 * np.abs(a) * np.abs(np.cos(w) - lam_star)))
 
@@ -273,7 +279,8 @@ def ultimate_error(x, mu, lam_star=None, *, lam0=0.0, every=1):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", StepSizeWarning)
         with np.errstate(over="ignore", invalid="ignore"):
-            traj = np.atleast_2d(lms(rows, mu, lam0, every=count("every", every, 1)))
+            traj = np.atleast_2d(lms(rows, mu, lam0, every=count("every", every, 1,
+                                                                   high=rows.shape[-1])))
             err = np.abs(traj[:, traj.shape[1] // 2:] - lam_star[:, None]).max(axis=1)
     err = np.where(np.isfinite(err), err, np.inf)
     return err if x.ndim == 2 else float(err[0])

@@ -27,7 +27,8 @@ from ..paper1 import estimator, experiment, hdd
 from . import fleet
 from ..base import paper
 from ..core import population
-from ..base.checks import count, finite, finite_array, in_range, instance, positive, system
+from ..base.checks import (as_array, count, finite, finite_array, finite_vector, generator,
+                           in_range, instance, positive, sequence, system)
 
 __all__ = [
     "DIMS", "MAX_DAMPING", "Population", "Mixture", "widened", "cross_entropy_fit",
@@ -66,7 +67,9 @@ class Population:
         in_range("damping_log_sd", self.damping_log_sd, 0.0, high=1.0, low_open=True)
         in_range("temp_coeff", self.temp_coeff, -0.01, high=0.01)
         finite("ref_temp_c", self.ref_temp_c)
-        lo, hi = (finite(f"temp_range_c[{i}]", t) for i, t in enumerate(self.temp_range_c))
+        if np.any(finite_vector("nominal_hz", self.nominal_hz, 2) <= 0):
+            raise ValueError(f"nominal_hz must be two frequencies > 0, got {self.nominal_hz!r}")
+        lo, hi = finite_vector("temp_range_c", self.temp_range_c, 2)
         if not lo < hi:
             raise ValueError(f"temp_range_c must be (low, high) with low < high, "
                              f"got {self.temp_range_c!r}")
@@ -80,7 +83,7 @@ class Population:
 
     def sample(self, n, rng):
         """``n`` points x (n, 5) drawn from p with the numpy Generator ``rng``."""
-        n = count("n", n, 1, high=10**8)
+        n, rng = count("n", n, 1, high=10**8), generator("rng", rng)
         s = self.spread / self.screen
         # inverse-CDF draws of the truncated normal: no rejection loop, fixed stream use
         lo = ndtr(-1 / s)
@@ -133,7 +136,10 @@ class Mixture:
     betas: np.ndarray
 
     def __post_init__(self):
-        pops, alphas = tuple(self.populations), tuple(self.alphas)
+        pops = tuple(instance(f"populations[{i}]", p, Population)
+                     for i, p in enumerate(sequence("populations", self.populations)))
+        alphas = tuple(finite_array("alphas", self.alphas, ndim=1))
+        [finite_array(k, getattr(self, k)) for k in ("means", "covs", "betas")]
         if not pops or len(alphas) != len(pops):
             raise ValueError(f"populations and alphas must be non-empty and of one length, got "
                              f"{len(pops)} and {len(alphas)}")
@@ -156,11 +162,12 @@ class Mixture:
 
     def alpha(self, population):
         """The defensive share of ``population`` in q (0 if it is not one of them)."""
+        instance("population", population, Population)
         return sum(a for p, a in zip(self.populations, self.alphas) if p == population)
 
     def sample(self, n, rng):
         """``n`` points (n, 5): the component of each draw first, then the points."""
-        n = count("n", n, 1, high=10**8)
+        n, rng = count("n", n, 1, high=10**8), generator("rng", rng)
         counts = rng.multinomial(n, np.concatenate([self.alphas, self.betas]))
         j = len(self.populations)
         parts = [p.sample(c, rng) for p, c in zip(self.populations, counts[:j]) if c]
@@ -186,14 +193,15 @@ class Mixture:
     def weights(self, x, population=None):
         """Importance weights p(x)/q(x) for ``population`` (default: the first), 0 outside
         its support: the same draws re-weighted serve every population."""
-        p = self.populations[0] if population is None else population
+        p = self.populations[0] if population is None else \
+            instance("population", population, Population)
         return np.exp(p.log_pdf_m(x) - self.log_pdf_m(x))
 
 
 def _flags(name, fail, n):
     """Failure flags of n points: booleans, or numbers that are all 0 or 1 (a NaN or 0.3
     is no flag, and casting it to bool would count it as a failure)."""
-    arr = np.asarray(fail)
+    arr = as_array(name, fail)
     if arr.dtype.kind not in "biuf":
         raise TypeError(f"{name} must be an array of booleans, got dtype {arr.dtype}")
     if arr.shape != (n,):
@@ -223,7 +231,7 @@ def cross_entropy_fit(x, w, fail, *, floor_sd):
     x = finite_array("x", x, ndim=2)
     w = finite_array("w", w, ndim=1)
     floor = finite_array("floor_sd", floor_sd, ndim=1)
-    if w.shape != (x.shape[0],) or np.shape(fail) != w.shape or floor.shape != (2,):
+    if w.shape != (x.shape[0],) or as_array("fail", fail).shape != w.shape or floor.shape != (2,):
         raise ValueError(f"w and fail must have shape ({x.shape[0]},), floor_sd (2,); got "
                          f"{w.shape}, {np.shape(fail)}, {floor.shape}")
     fail = _flags("fail", fail, x.shape[0])
@@ -275,7 +283,7 @@ def rate_estimate(w, fail, alpha=None, *, z=1.96):
     weight of a defensive mixture is at most 1/alpha, and no failure in n draws bounds
     q(F) by 3/n (95 %)."""
     w = finite_array("w", w, ndim=1)
-    if np.shape(fail) != w.shape or np.any(w < 0):
+    if as_array("fail", fail).shape != w.shape or np.any(w < 0):
         raise ValueError(f"fail must have the shape of w {w.shape} and w must be >= 0, got "
                          f"{np.shape(fail)}")
     fail = _flags("fail", fail, w.size)
