@@ -3,6 +3,7 @@
 parameter and a cost (a costly function gets every cost-th case).  The kinds and the
 runner are in tests/fuzz_cases.py."""
 
+import copy
 import functools
 
 import numpy as np
@@ -43,12 +44,21 @@ def obj(name):
         "rows": lambda: [report.Comparison("x", "s", 1.0, 1.0, 0.1)],
         "eps": lambda: np.geomspace(1.0, 1e-3, 60),
         "fleet": lambda: fleet.draw(2),
-        "tone_above_nyquist": lambda: experiment.Scenario(
-            tones_hz=np.array([7000.0, 0.6 / TS]), bpf=experiment.MODE1.bpf),
+        # Scenario refuses it when built, so it is forced into a frozen one afterwards:
+        # the functions that take a scenario must still not trust its fields
+        "tone_above_nyquist": lambda: _forced(experiment.MODE1, "tones_hz",
+                                              np.array([7000.0, 0.6 / TS])),
         # gain 8 before the plant: the paper's loop with its gain margin exceeded
         "unstable": lambda: hdd.paper_loop(notches=[([8.0], [1.0])]),
     }
     return make[name]()
+
+
+def _forced(frozen, field, value):
+    """A copy of a frozen dataclass with one field set past its own check."""
+    out = copy.copy(frozen)
+    object.__setattr__(out, field, value)
+    return out
 
 
 # --- the table: every public function, a valid call and its parameters' kinds -----------

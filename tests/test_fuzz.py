@@ -25,28 +25,10 @@ BROKEN = {"another exception", "silent non-finite", "plausible value",
 MIN_CALLS = 3000
 
 # what is not yet fixed, {"module.function": {"param": (rows, ...)}}: remove an entry
-# when it is fixed.  These are in paper1/experiment.py and paper1/correction.py, which
-# the fix of issue 24's items 5 and 10 (an unstable loop, the engineer's path) rewrites:
-# an unstable Loop is not refused, n has no size limit, with_interior is truth-tested,
-# a Scenario takes a tone at or above Nyquist
+# when it is fixed.  paper1/measured.py and paper1/recipe.py (issue 25): Record checks
+# none of its fields, start has no upper end, string and NaN arrays pass, a notch with
+# inf and Ts = 0 pass design_notches
 KNOWN_GAPS = {
-    "experiment.Scenario": {"tones_hz": ("plausible value",)},
-    "experiment.closed_loop_pes": {"loop": ("plausible value",)},
-    "experiment.settle_samples": {"loop": ("plausible value",), "n": ("plausible value",)},
-    "experiment.noise_to_pes": {"n": ("another exception",)},
-    "correction.corrected_from_pes": {"with_interior": ("plausible value",)},
-    # paper1/fixed_point.py came to main while this round was written on a branch (its
-    # table, tests/fuzz_table_fixed_point.py, is used once merged): outputs is truth-
-    # tested, n and tail have no size limit
-    "fixed_point.lms": {"outputs": ("plausible value",)},
-    "fixed_point.peak_gain": {"n": ("another exception",)},
-    "fixed_point.zero_input_tail": {"tail": ("another exception",)},
-    # the same for paper1/measured.py, paper1/recipe.py and correction.mode_peak (issue
-    # 25, on main meanwhile; table tests/fuzz_table_measured.py), found on main at 6fcd8fe
-    # with this branch's diff applied: Record checks none of its fields, start has no
-    # upper end, string and NaN arrays pass, warn is truth-tested, a notch with inf and
-    # Ts = 0 pass design_notches
-    "correction.mode_peak": {"warn": ("plausible value",)},
     "measured.Record": {"Ts": ("numeric string accepted", "plausible value",
                                "silent non-finite"),
                         "pes": ("plausible value", "silent non-finite"),

@@ -19,7 +19,8 @@ import numpy as np
 
 from ..base import cache
 from ..core.loop import Loop
-from ..base.checks import below_nyquist, complex_array, count, finite_array, instance, positive
+from ..base.checks import (below_nyquist, complex_array, count, finite_array, flag, instance,
+                           positive)
 
 __all__ = [
     "ToneGridWarning", "tone_responses", "open_loop_from_closed", "parabolic_offset",
@@ -145,6 +146,7 @@ def mode_peak(tones_hz, plant_tones, *, rigid=None, warn=True):
     if np.any(mode <= 0):
         raise ValueError("plant_tones must be non-zero at every tone (the record holds no "
                          "response at some tone)")
+    warn = flag("warn", warn)
     peak, interior = parabolic_peak(tones, np.log(mode))
     peak, interior = float(peak), bool(interior)
     if not interior and warn:
@@ -170,6 +172,7 @@ def corrected_from_pes(loop, pes, tones_hz, *, amplitude=1.0, start=0, with_inte
     tones = finite_array("tones_hz", tones_hz, ndim=1)
     Ts = instance("loop", loop, Loop).Ts
     start = count("start", start)
+    with_interior = flag("with_interior", with_interior)
     T = tone_responses(pes, tones, Ts, amplitude=amplitude) * np.exp(-2j * np.pi * tones * Ts * start)
     CN = loop.response(tones, "controller") * loop.response(tones, "notches")
     peak, interior = mode_peak(tones, open_loop_from_closed(T, CN))

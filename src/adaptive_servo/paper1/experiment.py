@@ -19,8 +19,8 @@ from ..core import lti
 from ..core.loop import Loop
 from ..kernels.state_space import run_blocks
 from . import batched, estimator, hdd
-from ..base.checks import (below_nyquist, check_modes, count, filter_pair, finite, finite_array, in_range,
-                      instance, positive)
+from ..base.checks import (MAX_SIZE, below_nyquist, check_modes, count, filter_pair, finite,
+                           finite_array, in_range, instance, positive)
 from .correction import corrected_from_pes
 from .measured import DEFAULT_MU_FRACTION, Estimate, analyse, controller_response, estimate_from_pes
 
@@ -71,9 +71,11 @@ class Scenario:
     Ts: float = paper.TS
 
     def __post_init__(self):
-        finite_array("tones_hz", self.tones_hz, ndim=1)
+        tones = finite_array("tones_hz", self.tones_hz, ndim=1)
         filter_pair("bpf", self.bpf)
         check_modes(self.modes, positive("Ts", self.Ts))
+        for f in tones:           # a tone at or above Nyquist aliases onto another one
+            below_nyquist("tones_hz", float(f), self.Ts)
         instance("noise", self.noise, Noise)
 
 
@@ -117,7 +119,7 @@ def noise_to_pes(noise, n, Ts, *, rng):
     """Output noise (NRRO + measurement) in counts, before the loop acts on it."""
     instance("noise", noise, Noise)
     instance("rng", rng, np.random.Generator)
-    n = count("n", n, 1)
+    n = count("n", n, 1, high=MAX_SIZE)
     below_nyquist("noise.nrro_corner_hz", noise.nrro_corner_hz, positive("Ts", Ts))
     b, a = signal.butter(2, noise.nrro_corner_hz, fs=1.0 / Ts)
     raw = signal.lfilter(b, a, rng.standard_normal(n))
@@ -266,15 +268,21 @@ def corrected_estimate_hz(run, scenario, amplitude=1.0):
 # --- the experiment on any loop -----------------------------------------------------------
 
 def _loop(loop):
+    """A closed-loop stable Loop: an unstable one has no steady PES to estimate from."""
     if not isinstance(loop, Loop):
         raise ValueError(f"loop must be an adaptive_servo.Loop, got {type(loop).__name__}")
+    if not loop.is_stable():
+        radius = np.max(np.abs(np.linalg.eigvals(np.asarray(loop.excitation_to_pes().A, float))))
+        raise ValueError(f"loop must be closed-loop stable: the closed loop is unstable "
+                         f"(largest closed-loop pole |z| = {radius:.4g} >= 1), so its PES "
+                         "grows without bound; stabilise it (controller, notches) first")
     return loop
 
 
 def settle_samples(loop, n):
     """Samples until the loop's slowest closed-loop pole has decayed by e^-7 (within
     [200, n // 4]): the transient the estimator must not see."""
-    n = count("n", n, 1)
+    n = count("n", n, 1, high=MAX_SIZE)
     r = np.max(np.abs(np.linalg.eigvals(np.asarray(_loop(loop).excitation_to_pes().A, float))))
     k = 200 if r <= 0 else int(np.ceil(7.0 / max(-np.log(r), 1e-12)))
     return int(np.clip(k, 200, max(200, n // 4)))
@@ -299,11 +307,6 @@ def estimate(loop, tones_hz, bpf, *, n=20000, seed=0, amplitude=1.0, noise=None,
     amplitude, seed = positive("amplitude", amplitude), count("seed", seed)
     if noise is not None and not isinstance(noise, Noise):
         raise ValueError(f"noise must be None or an experiment.Noise, got {noise!r}")
-    if not loop.is_stable():
-        radius = np.max(np.abs(np.linalg.eigvals(np.asarray(loop.excitation_to_pes().A, float))))
-        raise ValueError(f"loop must be closed-loop stable: the closed loop is unstable "
-                         f"(largest closed-loop pole |z| = {radius:.4g} >= 1), so its PES "
-                         "grows without bound; stabilise it (controller, notches) first")
     Ts = loop.Ts
     settle = settle_samples(loop, n) if settle is None else count("settle", settle, 0, high=n // 2)
     tones = finite_array("tones_hz", tones_hz, ndim=1)

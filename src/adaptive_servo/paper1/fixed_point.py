@@ -93,7 +93,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import optimize, signal
 
-from ..base.checks import below_nyquist, count, finite_array, in_range, instance, positive
+from ..base.checks import (MAX_SIZE, below_nyquist, count, finite_array, flag, in_range,
+                           instance, positive)
 from ..core.lti import filter_response
 from ..kernels import fixed_point as _k
 from . import notch
@@ -304,7 +305,7 @@ def lms(x, mu, *, data="q15", lam_bits=16, lam0=0.0, rounding="round", outputs=F
     _choice("data", data, DATA_FORMATS)
     instance("mu", mu, StepSize)
     _choice("rounding", rounding, ROUNDINGS)
-    x = _words("x", x, data)
+    outputs, x = flag("outputs", outputs), _words("x", x, data)
     lam0 = in_range("lam0", lam0, -1.0, high=1.0)
     out = np.empty(x.size, np.float32 if data == "float32" else np.int64)
     ys = np.empty_like(out)
@@ -434,7 +435,7 @@ def centre_hz(b, a, Ts, *, near_hz, span_hz=1000.0):
 def zero_input_tail(x, sec, *, rounding="truncate", tail=2000):
     """Peak abs(output) [LSB] over the second half of ``tail`` zero input samples after
     ``x``: a zero-input limit cycle's amplitude (0 when the section's output dies out)."""
-    tail, x = count("tail", tail, 2), np.asarray(x)
+    tail, x = count("tail", tail, 2, high=MAX_SIZE), np.asarray(x)
     y = biquad(np.concatenate([x, np.zeros(tail, dtype=x.dtype)]), sec, rounding=rounding)
     return float(np.max(np.abs(y[-(tail // 2):])))
 
@@ -443,7 +444,7 @@ def peak_gain(b, a, *, n=4096):
     """sum abs(h_k) over the first ``n`` samples of the impulse response of (b, a): the
     largest output peak per unit input peak, so an input below full scale / peak_gain
     cannot overflow the output."""
-    n = count("n", n, 1)
+    n = count("n", n, 1, high=MAX_SIZE)
     imp = np.eye(1, n)[0]
     return float(np.sum(np.abs(signal.lfilter(finite_array("b", b, ndim=1),
                                               finite_array("a", a, ndim=1), imp))))
