@@ -53,8 +53,11 @@ def _method(self, base, kinds, cost=1, selves=()):
 
 
 def _with_notches(notches=(((1.0, 0.5), (1.0, 0.2)),)):
-    """Loop.with_notches takes its notches as positional arguments."""
-    return obj("loop").with_notches(*notches)
+    """Loop.with_notches takes its notches as positional arguments: a list is spread over
+    them, anything else is passed as the one notch (Python itself refuses ``*3.0``)."""
+    if isinstance(notches, (list, tuple)):
+        return obj("loop").with_notches(*notches)
+    return obj("loop").with_notches(notches)
 
 
 NONE = lambda: {}                 # noqa: E731 - a call with every default

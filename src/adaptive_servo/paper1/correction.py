@@ -134,7 +134,8 @@ def mode_peak(tones_hz, plant_tones, *, rigid=None, warn=True):
     tones = finite_array("tones_hz", tones_hz, ndim=1)
     P = complex_array("plant_tones", plant_tones, ndim=1)
     if P.shape != tones.shape:
-        raise ValueError(f"plant_tones must have one value per tone ({tones.size}), got {P.shape}")
+        raise ValueError(f"plant_tones must have one value per tone of tones_hz ({tones.size}), "
+                         f"got {P.shape}")
     if rigid is None:
         mode = np.abs(P) * (2 * np.pi * tones) ** 2
     else:

@@ -80,8 +80,13 @@ class Scenario:
 
 
 def _scenario(scenario, amplitude=1.0):
-    """The scenario, checked, and the tone amplitude (> 0)."""
-    return instance("scenario", scenario, Scenario), positive("amplitude", amplitude)
+    """The scenario, checked again (a frozen one can still be altered through
+    object.__setattr__), and the tone amplitude (> 0)."""
+    try:
+        instance("scenario", scenario, Scenario).__post_init__()
+    except ValueError as err:
+        raise ValueError(f"scenario.{err}") from None
+    return scenario, positive("amplitude", amplitude)
 
 
 def printed_bpf(spec):

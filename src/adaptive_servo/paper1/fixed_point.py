@@ -93,8 +93,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import optimize, signal
 
-from ..base.checks import (MAX_SIZE, below_nyquist, count, finite_array, flag, in_range,
-                           instance, positive)
+from ..base.checks import (MAX_SIZE, as_array, below_nyquist, count, filter_pair, finite_array,
+                           flag, in_range, instance, positive)
 from ..core.lti import filter_response
 from ..kernels import fixed_point as _k
 from . import notch
@@ -103,8 +103,7 @@ __all__ = [
     "QFormat", "Q15", "Q31", "DATA_FORMATS", "ROUNDINGS", "StepSize", "PAPER_STEPS",
     "quantize", "dequantize", "Section", "section", "biquad", "lms", "Arithmetic",
     "FixedRun", "estimate_lambda", "notch_section", "quantized_notch", "centre_hz",
-    "zero_input_tail", "peak_gain"
-]
+    "zero_input_tail", "peak_gain"]
 
 DATA_FORMATS = ("q15", "q31", "float32")
 """The data formats: 16-bit and 32-bit fixed-point words, IEEE single precision."""
@@ -177,7 +176,7 @@ def quantize(value, fmt):
 def dequantize(q, fmt):
     """The value of integer words ``q`` in ``fmt`` (exact in float64)."""
     instance("fmt", fmt, QFormat)
-    q = np.asarray(q)
+    q = as_array("q", q)
     if q.dtype.kind not in "iu":
         raise ValueError(f"q must hold integer words, got dtype {q.dtype}")
     return q.astype(np.int64) * fmt.lsb
@@ -258,7 +257,7 @@ def _words(name, x, data):
     """Integer words (int64, inside the data word) or float32 samples."""
     if data == "float32":
         return np.ascontiguousarray(finite_array(name, x, ndim=1), dtype=np.float32)
-    arr = np.asarray(x)
+    arr = as_array(name, x)
     if arr.ndim != 1 or arr.dtype.kind not in "iu":
         raise ValueError(f"{name} must be a 1-D integer array, got {arr.dtype} {arr.shape}")
     lo, hi = (Q15 if data == "q15" else Q31).limits
@@ -383,7 +382,8 @@ def estimate_lambda(pes, bpf, mu, *, arithmetic=Arithmetic(), settle=0, lam0=0.0
     else:
         fmt = Q15 if ar.data == "q15" else Q31
         words = quantize(pes * 2.0 ** (s - fmt.frac), fmt)    # one count = 2^s LSBs
-    x = biquad(words, section(*bpf, data=ar.data), rounding=ar.biquad_rounding)[settle:]
+    x = biquad(words, section(*filter_pair("bpf", bpf), data=ar.data),
+               rounding=ar.biquad_rounding)[settle:]
     mu_words = StepSize(mu.mantissa, mu.shift + 2 * s)
     lam = lms(x, mu_words, data=ar.data, lam_bits=ar.lam_bits, lam0=lam0,
               rounding=ar.lms_rounding)
@@ -435,7 +435,8 @@ def centre_hz(b, a, Ts, *, near_hz, span_hz=1000.0):
 def zero_input_tail(x, sec, *, rounding="truncate", tail=2000):
     """Peak abs(output) [LSB] over the second half of ``tail`` zero input samples after
     ``x``: a zero-input limit cycle's amplitude (0 when the section's output dies out)."""
-    tail, x = count("tail", tail, 2, high=MAX_SIZE), np.asarray(x)
+    tail = count("tail", tail, 2, high=MAX_SIZE)
+    x = _words("x", x, instance("sec", sec, Section).data)
     y = biquad(np.concatenate([x, np.zeros(tail, dtype=x.dtype)]), sec, rounding=rounding)
     return float(np.max(np.abs(y[-(tail // 2):])))
 
@@ -444,7 +445,6 @@ def peak_gain(b, a, *, n=4096):
     """sum abs(h_k) over the first ``n`` samples of the impulse response of (b, a): the
     largest output peak per unit input peak, so an input below full scale / peak_gain
     cannot overflow the output."""
-    n = count("n", n, 1, high=MAX_SIZE)
-    imp = np.eye(1, n)[0]
+    imp = np.eye(1, count("n", n, 1, high=MAX_SIZE))[0]
     return float(np.sum(np.abs(signal.lfilter(finite_array("b", b, ndim=1),
                                               finite_array("a", a, ndim=1), imp))))
