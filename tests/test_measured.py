@@ -133,7 +133,7 @@ def test_bad_records_raise_clear_errors():
     with pytest.raises(ValueError, match="pes is too short to resolve the tones"):
         measured.estimate_from_pes(pes[:1000], tones, **kw)      # 1/(50 Hz Ts) = 1008 samples
     clipped = np.clip(pes, -np.inf, 0.5 * pes.max())
-    with pytest.raises(ValueError, match="pes looks clipped: .* consecutive samples at its largest"):
+    with pytest.raises(ValueError, match="pes looks clipped: .* samples at its largest value"):
         measured.estimate_from_pes(clipped, tones, **kw)
     with pytest.raises(ValueError, match=r"tones_hz \[6025.0, 6075.0\] are not in the record"):
         measured.estimate_from_pes(pes, np.append(tones, [6025.0, 6075.0]), **kw)
@@ -141,13 +141,58 @@ def test_bad_records_raise_clear_errors():
     with pytest.raises(ValueError, match="pes looks clipped: .* at its smallest value"):
         measured.estimate_from_pes(low, tones, **kw)
     coarse = np.round(pes / (0.3 * pes.max())) * 0.3 * pes.max()       # 7 levels
-    with pytest.raises(ValueError, match=r"pes takes only \d distinct values \(< 8\)"):
+    with pytest.raises(ValueError, match=r"pes takes only \d distinct values \(< 20\)"):
         measured.estimate_from_pes(coarse, tones, **kw)
     grow = pes * np.exp(np.arange(pes.size) / 4000)
     with pytest.raises(ValueError, match="grows .*-fold.*closed loop that logged it is unstable"):
         measured.estimate_from_pes(grow, tones, **kw)
     with pytest.raises(ValueError, match="controller.dt must equal Ts"):
         measured.estimate_from_pes(pes, tones, **{**kw, "Ts": 2 * loop.Ts})
+
+
+def _monitor(pes, full_scale, seed, bits=12, noise=0.05):
+    rng = np.random.default_rng(seed)
+    y = pes + noise * np.std(pes) * rng.standard_normal(pes.size)
+    q = 2 * full_scale / 2**bits
+    return q * np.clip(np.round(y / q), -2 ** (bits - 1), 2 ** (bits - 1) - 1)
+
+
+@pytest.mark.parametrize("factor", (0.5, 0.6, 0.7, 0.8, 0.9, 0.95))
+def test_a_monitor_clipping_just_below_the_peak_is_refused(factor):
+    loop, tones, pes = _ieej_record()
+    for seed in (0, 7, 11):
+        rec = _monitor(pes, factor * np.max(np.abs(pes)), seed)
+        with pytest.raises(ValueError, match="pes looks clipped"):
+            measured.check_record(rec, tones, loop.Ts)
+
+
+def test_unclipped_records_pass_the_clip_check():
+    loop, tones, pes = _ieej_record()
+    peak = np.max(np.abs(pes))
+    for factor in (1.05, 2.0, 4.0, 16.0):          # the monitor above the peak
+        for seed in (0, 7, 11):
+            rec = _monitor(pes, factor * peak, seed)
+            assert measured.check_record(rec, tones, loop.Ts) is not None
+    for noise in (0.0, 0.05):                      # periodic (800 samples), 25 periods
+        rec = _monitor(pes, 1.05 * peak, 3, noise=noise)
+        measured.check_record(rec, tones, loop.Ts)
+    k = np.arange(20000)
+    for f in (50.0, 200.0, 400.0):                 # one tone, periodic, many repeats
+        x = np.cos(2 * np.pi * f * TS * k)
+        for lsb in (None, 1 / 25, 1 / 2000):       # float, coarse (51 levels), fine
+            y = x if lsb is None else lsb * np.round(x / lsb)
+            measured.check_record(y, [f], TS)
+    with pytest.raises(ValueError, match="pes looks clipped: .* at its smallest"):
+        measured.check_record(np.clip(np.cos(2 * np.pi * 50.0 * TS * k), -0.97, 1), [50.0], TS)
+
+
+def test_a_record_on_eleven_levels_is_refused():
+    loop, tones, pes = _ieej_record()
+    lsb = 2 * np.max(np.abs(pes)) / 10
+    rec = lsb * np.round(pes / lsb)
+    assert np.unique(rec).size == 11
+    with pytest.raises(ValueError, match=r"pes takes only 11 distinct values \(< 20\)"):
+        measured.check_record(rec, tones, loop.Ts)
 
 
 def test_a_quantised_record_passes_the_checks_and_keeps_its_estimate():

@@ -35,7 +35,7 @@ from . import estimator
 from .correction import mode_peak, open_loop_from_closed, tone_responses
 
 __all__ = [
-    "DEFAULT_MU_FRACTION", "DEFAULT_BPF_R", "CLIP_RUN", "MIN_LEVELS", "TONE_SNR",
+    "DEFAULT_MU_FRACTION", "DEFAULT_BPF_R", "CLIP_COUNT", "CLIP_RATIO", "MIN_LEVELS", "TONE_SNR",
     "Estimate", "Record",
     "write_record", "read_record", "check_record", "controller_response", "analyse",
     "estimate_from_pes", "plant_from_response", "estimate_from_response"
@@ -51,17 +51,22 @@ DEFAULT_BPF_R = 0.6
 """Pole radius r of the band-pass filter (12) :func:`estimate_from_pes` builds when
 none is given, centred on the middle of the tone band."""
 
-CLIP_RUN = 3
-"""A record that sits at its largest (or smallest) value for this many consecutive
-samples is taken as clipped (a saturated D/A monitor or ADC).  A fast multi-tone record
-clipped only at its highest peaks leaves runs of one or two samples, which cannot be told
-from its own quantised peaks: keep the monitor's full-scale range above the record's
-peak (the chapter "Your own drive" shows the trade)."""
+CLIP_COUNT, CLIP_RATIO = 5, 4.0
+"""A record is refused as clipped (a saturated D/A monitor or ADC) when at least
+``CLIP_COUNT`` samples share its largest (or smallest) value and that is more than
+``CLIP_RATIO`` times as many as share either of the next two values inward (values
+within 1e-9 of the record's range count as one).  Clipping piles every sample beyond
+the rail onto the rail; an unclipped record, periodic or not, reaches its extreme on
+a smooth crest, where a quantised sine puts at most about 2.4 times as many samples on
+its top level as on the next one (a periodic record repeats its maximum once per
+period, and the next values as often or twice as often).  The rule does not look at
+runs in time: a slow tone on a coarse monitor sits on its top level for many samples
+in a row without being clipped."""
 
-MIN_LEVELS = 8
+MIN_LEVELS = 20
 """A record with fewer distinct values than this is refused: the monitor's step is too
-coarse for the signal (the chapter "Your own drive" shows estimates moving by tens of Hz
-at about ten levels)."""
+coarse for the signal.  On the IEEJ drive's weaker record (chapter "Your own drive")
+11 levels move the estimate by about 40 Hz for every noise seed, 20 levels by a few Hz."""
 
 TONE_SNR = 5.0
 """A tone is "in the record" when its fitted amplitude exceeds this many standard
@@ -196,14 +201,18 @@ def read_record(path, *, Ts=None):
     return Record(pes, float(Ts), int(round(index[0])))
 
 
-def _longest_run(mask):
-    """(length, first index) of the longest run of True in a boolean array."""
-    edges = np.diff(np.concatenate([[0], mask.astype(np.int8), [0]]))
-    starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
-    if starts.size == 0:
-        return 0, 0
-    i = int(np.argmax(ends - starts))
-    return int(ends[i] - starts[i]), int(starts[i])
+def _pile_at_extremes(raw):
+    """For the largest and the smallest value: (name, value, samples there, most
+    samples at either of the next two values inward), values within 1e-9 of the
+    record's range counted as one."""
+    x = np.sort(raw)
+    tol = 1e-9 * (x[-1] - x[0])
+    cluster = np.concatenate([[0], np.cumsum(np.diff(x) > tol)])
+    counts = np.bincount(cluster)
+    out = []
+    for name, c, at in (("largest", counts[::-1], -1), ("smallest", counts, 0)):
+        out.append((name, x[at], int(c[0]), int(np.max(c[1:3], initial=0))))
+    return out
 
 
 def check_record(pes, tones_hz, Ts, *, settle=0):
@@ -227,12 +236,13 @@ def check_record(pes, tones_hz, Ts, *, settle=0):
         raise ValueError(f"pes takes only {levels} distinct values (< {MIN_LEVELS}): the "
                          "monitor's step is too coarse for the signal; narrow the full-scale "
                          "range or raise the tone amplitude")
-    for name, mask in (("largest", raw == raw.max()), ("smallest", raw == raw.min())):
-        run, at = _longest_run(mask)
-        if run >= CLIP_RUN and raw.max() > raw.min():
-            raise ValueError(f"pes looks clipped: {run} consecutive samples at its {name} "
-                             f"value {raw[at]:g} from index {at} (>= {CLIP_RUN}); lower the "
-                             "tone amplitude or widen the monitor's full-scale range")
+    for name, value, n_at, n_next in _pile_at_extremes(raw):
+        if n_at >= CLIP_COUNT and n_at > CLIP_RATIO * n_next:
+            raise ValueError(f"pes looks clipped: {n_at} samples at its {name} value "
+                             f"{value:g}, against at most {n_next} at either of the next "
+                             f"two values (clipped: >= {CLIP_COUNT} and > {CLIP_RATIO:g} "
+                             "times as many); lower the tone amplitude or widen the "
+                             "monitor's full-scale range")
     x = raw[settle:]
     if tones.size == 0 or np.unique(tones).size != tones.size or np.any(tones <= 0):
         raise ValueError(f"tones_hz must be distinct positive tones, got {tones_hz!r:.60}")
