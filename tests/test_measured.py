@@ -160,10 +160,19 @@ def _monitor(pes, full_scale, seed, bits=12, noise=0.05):
 @pytest.mark.parametrize("factor", (0.5, 0.6, 0.7, 0.8, 0.9, 0.95))
 def test_a_monitor_clipping_just_below_the_peak_is_refused(factor):
     loop, tones, pes = _ieej_record()
-    for seed in (0, 7, 11):
-        rec = _monitor(pes, factor * np.max(np.abs(pes)), seed)
+    runs = ((0, 0.05), (7, 0.05), (11, 0.05)) + (((0, 0.0),) if factor <= 0.9 else ())
+    for seed, noise in runs:            # noise-free: periodic, 19 samples per value
+        rec = _monitor(pes, factor * np.max(np.abs(pes)), seed, noise=noise)
         with pytest.raises(ValueError, match="pes looks clipped"):
             measured.check_record(rec, tones, loop.Ts)
+
+
+def test_a_noise_free_periodic_record_clipped_at_its_crest_only_is_not_seen():
+    # the limit of the rule, as documented: 2 samples a period on the rail against 1 on
+    # the next value is what an unclipped crest can show too
+    loop, tones, pes = _ieej_record()
+    rec = _monitor(pes, 0.95 * np.max(np.abs(pes)), 0, noise=0.0)
+    assert measured.check_record(rec, tones, loop.Ts) is not None
 
 
 def test_unclipped_records_pass_the_clip_check():

@@ -51,7 +51,7 @@ DEFAULT_BPF_R = 0.6
 """Pole radius r of the band-pass filter (12) :func:`estimate_from_pes` builds when
 none is given, centred on the middle of the tone band."""
 
-CLIP_COUNT, CLIP_RATIO = 5, 4.0
+CLIP_COUNT, CLIP_RATIO = 5, 3.0
 """A record is refused as clipped (a saturated D/A monitor or ADC) when at least
 ``CLIP_COUNT`` samples share its largest (or smallest) value and that is more than
 ``CLIP_RATIO`` times as many as share either of the next two values inward (values
@@ -61,12 +61,17 @@ a smooth crest, where a quantised sine puts at most about 2.4 times as many samp
 its top level as on the next one (a periodic record repeats its maximum once per
 period, and the next values as often or twice as often).  The rule does not look at
 runs in time: a slow tone on a coarse monitor sits on its top level for many samples
-in a row without being clipped."""
+in a row without being clipped.  Its limit: a noise-free periodic record clipped only
+at its crests (the IEEJ record at 0.95 of its peak: 2 samples a period on the rail, 1
+on the next value) looks like an unclipped crest and passes; with 5 % noise the
+records clipped at 0.5 to 0.95 of their peak are refused (tests/test_measured.py)."""
 
 MIN_LEVELS = 20
 """A record with fewer distinct values than this is refused: the monitor's step is too
-coarse for the signal.  On the IEEJ drive's weaker record (chapter "Your own drive")
-11 levels move the estimate by about 40 Hz for every noise seed, 20 levels by a few Hz."""
+coarse for the signal.  On the IEEJ drive's weaker record (chapter "Your own drive",
+12-bit monitor, 5 % noise, 6 seeds) 20 or more levels keep both notches within 5 Hz of
+the noise-free design, 16 levels move them by up to 10 Hz, 11 to 14 levels by 25 to 60
+Hz."""
 
 TONE_SNR = 5.0
 """A tone is "in the record" when its fitted amplitude exceeds this many standard
