@@ -51,7 +51,10 @@ DEFAULT_BPF_R = 0.6
 """Pole radius r of the band-pass filter (12) :func:`estimate_from_pes` builds when
 none is given, centred on the middle of the tone band."""
 
-CLIP_COUNT, CLIP_RATIO = 5, 3.0
+CLIP_COUNT = 5
+"""Fewest samples at the record's extreme value that can make it clipped (:data:`CLIP_RATIO`)."""
+
+CLIP_RATIO = 3.0
 """A record is refused as clipped (a saturated D/A monitor or ADC) when at least
 ``CLIP_COUNT`` samples share its largest (or smallest) value and that is more than
 ``CLIP_RATIO`` times as many as share either of the next two values inward (values
