@@ -20,28 +20,13 @@ import pytest
 
 import fuzz_cases as fc
 
-BROKEN = {"another exception", "silent non-finite", "plausible value",
+BROKEN = {"poor message", "another exception", "silent non-finite", "plausible value",
           "numeric string accepted", "hang", "edge failed"}
 MIN_CALLS = 3000
 
 # what is not yet fixed, {"module.function": {"param": (rows, ...)}}: remove an entry
-# when it is fixed.  paper1/measured.py and paper1/recipe.py (issue 25): Record checks
-# none of its fields, start has no upper end, string and NaN arrays pass, a notch with
-# inf and Ts = 0 pass design_notches
-KNOWN_GAPS = {
-    "measured.Record": {"Ts": ("numeric string accepted", "plausible value",
-                               "silent non-finite"),
-                        "pes": ("plausible value", "silent non-finite"),
-                        "start": ("numeric string accepted", "plausible value",
-                                  "silent non-finite")},
-    "measured.analyse": {"start": ("plausible value",)},
-    "measured.check_record": {"pes": ("plausible value",)},
-    "measured.controller_response": {"tones_hz": ("plausible value",)},
-    "measured.estimate_from_pes": {"start": ("plausible value",)},
-    "measured.estimate_from_response": {"response": ("plausible value",)},
-    "measured.plant_from_response": {"response": ("plausible value",)},
-    "recipe.design_notches": {"Ts": ("plausible value",), "notches": ("plausible value",)},
-}
+# when it is fixed (empty: nothing known is left)
+KNOWN_GAPS = {}
 
 
 def test_every_public_callable_has_a_parameter_kind_table():

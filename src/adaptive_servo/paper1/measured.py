@@ -29,7 +29,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import signal
 
-from ..base.checks import count, filter_pair, finite_array, notch_list, positive, system
+from ..base.checks import (MAX_SIZE, below_nyquist, complex_array, count, filter_pair,
+                           finite_array, notch_list, positive, system)
 from ..core import lti
 from . import estimator
 from .correction import mode_peak, open_loop_from_closed, tone_responses
@@ -118,6 +119,11 @@ class Record:
     pes: np.ndarray
     Ts: float
     start: int = 0
+
+    def __post_init__(self):
+        finite_array("pes", self.pes, ndim=1)
+        positive("Ts", self.Ts)
+        count("start", self.start, 0, high=MAX_SIZE)
 
 
 def write_record(path, pes, *, Ts, start=0, units="plant output units"):
@@ -228,9 +234,7 @@ def check_record(pes, tones_hz, Ts, *, settle=0):
     after ``settle`` samples, not growing (a loop that logged it unstable), and every
     tone present (fit amplitude above :data:`TONE_SNR` standard errors).  Returns the
     record as a float array; a bad record raises ValueError saying what is wrong."""
-    raw = np.asarray(pes, dtype=float) if np.ndim(pes) == 1 else None
-    if raw is None:
-        raise ValueError(f"pes must be a 1-D record, got shape {np.shape(pes)}")
+    raw = finite_array("pes", pes, ndim=1, check_finite=False)
     bad = np.flatnonzero(~np.isfinite(raw))
     if bad.size:
         raise ValueError(f"pes must contain only finite values: {raw[bad[0]]} at index "
@@ -280,8 +284,10 @@ def check_record(pes, tones_hz, Ts, *, settle=0):
 def controller_response(controller, notches, tones_hz):
     """C N at the tones from the drive's controller (a discrete python-control system)
     and notches ((b, a) pairs at the controller's dt)."""
-    Ts = lti.sampling_period(controller)
+    Ts = system("controller", controller)
     tones = finite_array("tones_hz", tones_hz, ndim=1)
+    for i, f in enumerate(tones):
+        below_nyquist(f"tones_hz[{i}]", float(f), Ts)
     CN = lti.response_hz(controller, tones)
     for b, a in notch_list("notches", notches):
         CN = CN * lti.filter_response(b, a, tones, Ts=Ts)
@@ -297,8 +303,12 @@ def analyse(pes, tones_hz, bpf, *, Ts, CN, amplitude=1.0, settle=0, start=0, mu=
     pes = finite_array("pes", pes, ndim=1)
     b, a = filter_pair("bpf", bpf)
     tones = finite_array("tones_hz", tones_hz, ndim=1)
-    settle, start = count("settle", settle, 0, high=pes.size - 3), count("start", start)
-    amplitude = positive("amplitude", amplitude)
+    settle = count("settle", settle, 0, high=pes.size - 3)
+    start, Ts = count("start", start, 0, high=MAX_SIZE), positive("Ts", Ts)
+    amplitude, CN = positive("amplitude", amplitude), complex_array("CN", CN, ndim=1)
+    if CN.shape != tones.shape:
+        raise ValueError(f"CN must hold one value per tone of tones_hz ({tones.size}), got "
+                         f"shape {CN.shape}")
     filtered = signal.lfilter(b, a, pes)
     x = filtered[settle:]
     mu = DEFAULT_MU_FRACTION * estimator.theorem1_step_limit(x) if mu is None else positive("mu", mu)
@@ -350,7 +360,7 @@ def estimate_from_pes(pes, tones_hz, *, Ts, controller, notches=(), amplitude, b
         bpf = estimator.bandpass(0.5 * (tones.min() + tones.max()), DEFAULT_BPF_R, Ts)
     return analyse(pes, tones, bpf, Ts=Ts, CN=controller_response(controller, notches, tones),
                    amplitude=positive("amplitude", amplitude), settle=settle,
-                   start=count("start", start), mu=mu, rigid=rigid)
+                   start=count("start", start, 0, high=MAX_SIZE), mu=mu, rigid=rigid)
 
 
 _KINDS = ("excitation_to_pes", "open_loop", "plant")
@@ -361,7 +371,10 @@ def plant_from_response(response, CN, *, of="excitation_to_pes"):
     (P = -T/(1 + C N T)), the open loop L = C N P (P = L / (C N)) or the plant itself."""
     if of not in _KINDS:
         raise ValueError(f"of must be one of {_KINDS}, got {of!r}")
-    H = np.asarray(response, complex)
+    H, CN = complex_array("response", response, ndim=1), complex_array("CN", CN, ndim=1)
+    if CN.shape != H.shape:
+        raise ValueError(f"CN must hold one value per value of response ({H.size}), got "
+                         f"shape {CN.shape}")
     if of == "excitation_to_pes":
         return open_loop_from_closed(H, CN)
     return H / CN if of == "open_loop" else H
@@ -374,13 +387,13 @@ def estimate_from_response(f_hz, response, *, controller, notches=(), of="excita
     complex values there (``of``: excitation to PES, open loop or plant).  Returns
     (frequency_hz, interior) of the mode's peak, as in :func:`estimate_from_pes`."""
     f = finite_array("f_hz", f_hz, ndim=1)
-    Ts = lti.sampling_period(controller)
+    Ts = system("controller", controller)
     if f.size < 3 or np.any(np.abs(np.diff(f) - (f[1] - f[0])) > 1e-6 * abs(f[1] - f[0])):
         raise ValueError(f"f_hz must be an evenly spaced grid of >= 3 frequencies, got {f.size}")
     if np.any((f <= 0) | (f >= 0.5 / Ts)) or f[1] <= f[0]:
         raise ValueError(f"f_hz must ascend inside (0, {0.5 / Ts:g}) Hz")
-    H = np.asarray(response, complex)
-    if H.shape != f.shape or not np.all(np.isfinite(H)):
+    H = complex_array("response", response, ndim=1)
+    if H.shape != f.shape:
         raise ValueError(f"response must hold {f.size} finite complex values, got {H.shape}")
     P = plant_from_response(H, controller_response(controller, notches, f), of=of)
     return mode_peak(f, P, rigid=rigid)

@@ -80,14 +80,19 @@ def design_notches(source, tone_sets, *, controller=None, notches=(), Ts=None, a
     depth_db = in_range("depth_db", depth_db, -80.0, high=0.0, high_open=True)
     xi = positive("xi", xi)
     if isinstance(source, Loop):
+        given = [k for k, v in (("controller", controller), ("Ts", Ts)) if v is not None]
+        if given or len(notches):
+            name = (given + ["notches"])[0]
+            raise ValueError(f"{name} must be left out with a Loop, which carries its own "
+                             f"controller, notches and dt; got {name}={locals()[name]!r:.60}")
         return _from_loop(source, sets, depth_db, xi, dict(
             n=count("n", n, 1000), amplitude=amplitude, noise=noise, seed=seed, settle=settle))
-    if controller is None:
-        raise ValueError("controller must be given with records (the drive's own, a discrete "
-                         "python-control system)")
     if isinstance(source, np.ndarray) and source.ndim == 1 or not hasattr(source, "__len__"):
         raise ValueError(f"source must be a Loop or a sequence of records (one per tone set), "
                          f"got {type(source).__name__}")
+    if controller is None:
+        raise ValueError("controller must be given with records (the drive's own, a discrete "
+                         "python-control system)")
     if len(source) != len(sets):
         raise ValueError(f"source must hold one record per tone set ({len(sets)}), got "
                          f"{len(source)}")
