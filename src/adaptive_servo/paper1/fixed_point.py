@@ -56,8 +56,8 @@ Estimation filter (13) and LMS update (31) (:func:`lms`)
     100*2^-23 is ``StepSize(100, 23)``; 0 < mantissa < 2**15), for the data words
     the LMS sees.  Per sample k >= 2, with x0, x1, x2 = x_k, x_{k-1}, x_{k-2}::
 
-        y  = sat_data(x0 + x2 + R_y(-L*x1, F - 1))      # x0 - 2 lambda x1 + x2
-        dL = R_u(mantissa * y * x1, shift + 1 - F)      # (mu/2) y x1 in lambda's LSBs
+        y  = sat_data(x0 + x2 + R_y(-L*x1, F - 1))   # x0 - 2 lambda x1 + x2
+        dL = R_u(mantissa * y * x1, shift + 1 - F)   # (mu/2) y x1, lambda LSBs
         L  = sat_lam(L + dL)
 
     The first line is one MAC into a wide accumulator ((x0 + x2) 2^(F-1) - L x1, then
