@@ -101,7 +101,11 @@ def mu_max_mean(P, V):
     X = float(np.real(P))
     if X <= 0:
         raise ValueError(f"Re P must be > 0 for (20) to give a limit, got {X:g}")
-    return 2 / (X * V * V)
+    XV2 = X * V * V
+    if not XV2 > 2 / np.finfo(float).max:          # else 2 / XV2 overflows
+        raise ValueError(f"V = {V!r} makes the limit 2/(X V^2) of (20) overflow "
+                         f"(X V^2 = {XV2:g})")
+    return 2 / XV2
 
 
 def absolute_phase_condition(P, f_hz, Ts):

@@ -70,13 +70,20 @@ def check_update_sign(update_sign):
     return float(update_sign)
 
 
+def _direct_term(Gu):
+    try:
+        return ss_arrays(Gu)[3]
+    except (TypeError, ValueError) as err:      # name the plant, not lti's "sys"
+        raise type(err)(str(err).replace("sys", "Gu")) from None
+
+
 def check_timing(Gu, update_first):
     """``update_first`` as a bool (see :func:`check_flag`), refused (ValueError) for a
     plant Gu with a direct term, where u(k) would depend on itself."""
-    update_first = check_flag("update_first", update_first)
-    if update_first and ss_arrays(Gu)[3] != 0:
+    update_first, D = check_flag("update_first", update_first), _direct_term(Gu)
+    if update_first and D != 0:
         raise ValueError("update_first=True needs a plant Gu without direct term (D = 0): "
-                         f"got D = {ss_arrays(Gu)[3]:g}, so u(k) would depend on itself")
+                         f"got D = {D:g}, so u(k) would depend on itself")
     return update_first
 
 

@@ -110,6 +110,9 @@ def parabolic_peak(grid, y):
     refined, and there the position is that grid point and ``interior`` is False.
     """
     grid = finite_array("grid", grid, ndim=1)
+    if grid.size >= 3 and not np.allclose(np.diff(grid), grid[1] - grid[0], rtol=1e-6, atol=0):
+        raise ValueError(f"grid must be evenly spaced, got steps from {np.diff(grid).min():g} "
+                         f"to {np.diff(grid).max():g}")
     y = finite_array("y", y)
     if y.ndim == 0 or y.shape[-1] != grid.size or grid.size < 3:
         raise ValueError(f"y must have {grid.size} (>= 3) samples along its last axis, got {y.shape}")

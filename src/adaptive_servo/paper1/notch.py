@@ -125,6 +125,9 @@ def _level_ratio(depth, level_db):
     """r = sqrt((L^2 - a^2)/(1 - L^2)) of the band edges at gain L = 10^(level_db/20)."""
     level = 10.0 ** (in_range("level_db", level_db, 20 * np.log10(depth), high=0.0,
                               low_open=True, high_open=True) / 20.0)
+    if not 1 - level**2 > 0:          # a level a hair below 0 dB rounds to 0 dB
+        raise ValueError(f"level_db must be below 0 dB by more than float rounding, got "
+                         f"{level_db!r}")
     return np.sqrt((level**2 - depth**2) / (1 - level**2))
 
 
