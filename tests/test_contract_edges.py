@@ -35,3 +35,11 @@ def test_check_timing_names_a_plant_that_is_no_system():
         simulation.check_timing(1.0, False)
     Gu, _ = models.plant()
     assert simulation.check_timing(Gu, False) is False
+
+
+def test_margins_from_a_frequency_that_rounds_onto_the_integrator():
+    from adaptive_servo import hdd, margins
+    with pytest.raises(ValueError, match=r"\bf_min_hz\b"):
+        margins.margins(hdd.open_loop(), f_min_hz=1e-300)
+    assert margins.margins(hdd.open_loop(), f_min_hz=1e-3).crossover_hz == pytest.approx(
+        margins.margins(hdd.open_loop()).crossover_hz, rel=1e-6)

@@ -70,7 +70,15 @@ def _grid(L, f_min_hz):
         extra = f_r[narrow, None] + np.maximum(half[narrow], 1e-6 * f_r[narrow])[:, None] \
             * np.linspace(-10, 10, 201)
         f = np.unique(np.concatenate([f, extra[(extra > f_lo) & (extra < f_hi)]]))
-    return Ts, f, response_hz(L, f)
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        Lf = response_hz(L, f)
+    if not np.isfinite(Lf[0]):        # z = e^(j w Ts) rounds onto a pole at z = 1
+        raise ValueError(f"f_min_hz = {f_min_hz!r} is too close to 0 Hz: L is not finite "
+                         f"there (a pole at z = 1); raise f_min_hz")
+    if not np.all(np.isfinite(Lf)):
+        raise ValueError(f"L must be finite on the unit circle, got inf at "
+                         f"{f[~np.isfinite(Lf)][0]:g} Hz (a pole on it)")
+    return Ts, f, Lf
 
 
 def _log_gain(L):
