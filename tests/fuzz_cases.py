@@ -82,6 +82,8 @@ def _bad(kind, base, nyquist=None):
         return _bad("arr", base) + edge
     if kind == "text":                     # a label or a name
         return [None, 1.0, ["a"]]
+    if kind == "opttext":                  # a name, or None for none
+        return [1.0, ["a"]]
     if kind == "loop":                     # an adaptive_servo.Loop, closed-loop stable
         return [None, "loop", 1.0, obj("L"), obj("unstable")]
     if kind == "scenario":                 # an experiment.Scenario

@@ -103,6 +103,8 @@ OBJECTS = {
     "experiment.Scenario": _spec(lambda: dict(tones_hz=MODE1.tones_hz, bpf=MODE1.bpf),
                                  dict(tones_hz="tones", bpf="filters", modes="pairs",
                                       noise="noise", Ts="pos")),
+    "experiment.Scenario.check": _method(lambda: MODE1, lambda: dict(name="scenario"),
+                                         dict(name="opttext")),
     "experiment.Run.x": _method(lambda: obj("run"), NONE, {}),
     # studies.fleet
     "fleet.Fleet": _spec(lambda: dict(f1_hz=np.array([7400.0, 7300.0]),

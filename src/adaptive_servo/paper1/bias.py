@@ -54,11 +54,8 @@ def scaled_noise(scale, noise=experiment.Noise()):
 
 
 def _scenario(scenario):
-    """The scenario, with every tone below its Nyquist frequency."""
-    instance("scenario", scenario, experiment.Scenario)
-    for i, f in enumerate(np.ravel(scenario.tones_hz)):
-        below_nyquist(f"scenario.tones_hz[{i}]", f, scenario.Ts)
-    return scenario
+    """The scenario, its fields checked again (every tone below Nyquist among them)."""
+    return instance("scenario", scenario, experiment.Scenario).check("scenario")
 
 
 def _mode_index(scenario, mode_index):

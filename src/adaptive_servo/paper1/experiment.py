@@ -20,7 +20,7 @@ from ..core.loop import Loop
 from ..kernels.state_space import run_blocks
 from . import batched, estimator, hdd
 from ..base.checks import (MAX_SIZE, below_nyquist, check_modes, count, filter_pair, finite,
-                           finite_array, in_range, instance, positive)
+                           finite_array, in_range, instance, positive, text)
 from .correction import corrected_from_pes
 from .measured import DEFAULT_MU_FRACTION, Estimate, analyse, controller_response, estimate_from_pes
 
@@ -71,21 +71,31 @@ class Scenario:
     Ts: float = paper.TS
 
     def __post_init__(self):
-        tones = finite_array("tones_hz", self.tones_hz, ndim=1)
-        filter_pair("bpf", self.bpf)
-        check_modes(self.modes, positive("Ts", self.Ts))
-        for f in tones:           # a tone at or above Nyquist aliases onto another one
-            below_nyquist("tones_hz", float(f), self.Ts)
-        instance("noise", self.noise, Noise)
+        self.check()
+
+    def check(self, name=None):
+        """The scenario, its fields checked (again, where a function takes one: a frozen
+        Scenario can still be altered through object.__setattr__); with ``name`` the
+        errors name ``<name>.<field>``."""
+        if name is not None:
+            text("name", name)
+        try:
+            tones = finite_array("tones_hz", self.tones_hz, ndim=1)
+            filter_pair("bpf", self.bpf)
+            check_modes(self.modes, positive("Ts", self.Ts))
+            for f in tones:       # a tone at or above Nyquist aliases onto another one
+                below_nyquist("tones_hz", float(f), self.Ts)
+            instance("noise", self.noise, Noise)
+        except (TypeError, ValueError) as err:
+            if name is None:
+                raise
+            raise type(err)(f"{name}.{err}") from None
+        return self
 
 
 def _scenario(scenario, amplitude=1.0):
-    """The scenario, checked again (a frozen one can still be altered through
-    object.__setattr__), and the tone amplitude (> 0)."""
-    try:
-        instance("scenario", scenario, Scenario).__post_init__()
-    except ValueError as err:
-        raise ValueError(f"scenario.{err}") from None
+    """The scenario, checked again, and the tone amplitude (> 0)."""
+    scenario = instance("scenario", scenario, Scenario).check("scenario")
     return scenario, positive("amplitude", amplitude)
 
 
