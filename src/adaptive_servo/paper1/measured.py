@@ -240,8 +240,11 @@ def check_record(pes, tones_hz, Ts, *, settle=0):
         raise ValueError(f"pes must contain only finite values: {raw[bad[0]]} at index "
                          f"{bad[0]} ({bad.size} samples); a record that ends in inf or NaN "
                          "comes from an unstable loop or a broken log")
-    tones = finite_array("tones_hz", tones_hz, ndim=1)
-    Ts = positive("Ts", Ts)
+    tones, Ts = finite_array("tones_hz", tones_hz, ndim=1), positive("Ts", Ts)
+    if tones.size == 0 or np.unique(tones).size != tones.size:
+        raise ValueError(f"tones_hz must be distinct tones (at least one), got {tones_hz!r:.60}")
+    for i, f in enumerate(tones):
+        below_nyquist(f"tones_hz[{i}]", float(f), Ts)
     settle = count("settle", settle, 0, high=max(raw.size - 1, 0))
     levels = np.unique(raw).size
     if levels < MIN_LEVELS:
@@ -256,8 +259,6 @@ def check_record(pes, tones_hz, Ts, *, settle=0):
                              "times as many); lower the tone amplitude or widen the "
                              "monitor's full-scale range")
     x = raw[settle:]
-    if tones.size == 0 or np.unique(tones).size != tones.size or np.any(tones <= 0):
-        raise ValueError(f"tones_hz must be distinct positive tones, got {tones_hz!r:.60}")
     spacing = np.min(np.diff(np.sort(tones))) if tones.size > 1 else tones[0] / 10
     need = max(int(np.ceil(1.0 / (spacing * Ts))), 2 * tones.size + 1, 3)
     if x.size < need:
@@ -350,12 +351,7 @@ def estimate_from_pes(pes, tones_hz, *, Ts, controller, notches=(), amplitude, b
     n = np.size(pes)
     settle = n // 10 if settle is None else count("settle", settle, 0, high=max(n // 2, 0))
     tones = finite_array("tones_hz", tones_hz, ndim=1)
-    if tones.size == 0 or np.unique(tones).size != tones.size:
-        raise ValueError(f"tones_hz must be distinct tones (at least one), got {tones_hz!r:.60}")
-    for i, f in enumerate(tones):
-        if not 0 < f < 0.5 / Ts:
-            raise ValueError(f"tones_hz[{i}] must lie in (0, {0.5 / Ts:g}) Hz, got {f!r}")
-    pes = check_record(pes, tones, Ts, settle=settle)
+    pes = check_record(pes, tones, Ts, settle=settle)       # the tones are checked there
     if bpf is None:
         bpf = estimator.bandpass(0.5 * (tones.min() + tones.max()), DEFAULT_BPF_R, Ts)
     return analyse(pes, tones, bpf, Ts=Ts, CN=controller_response(controller, notches, tones),
