@@ -41,6 +41,8 @@ MEASURED = {} if measured is None else {
     "measured.controller_response": _spec(
         lambda: dict(controller=mobj("loop").controller, notches=(), tones_hz=TONES),
         dict(controller="sys", notches="filters", tones_hz="tones")),
+    "measured.band_filter": _spec(lambda: dict(tones_hz=TONES, Ts=TS),
+                                  dict(tones_hz="tones", Ts="pos")),
     "measured.analyse": _spec(lambda: dict(pes=mobj("pes"), tones_hz=TONES,
                                            bpf=experiment.MODE1.bpf, Ts=TS, CN=mobj("CN")),
                               dict(pes="arr", tones_hz="tones", bpf="filters", Ts="pos",

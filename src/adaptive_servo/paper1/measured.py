@@ -38,7 +38,8 @@ from .correction import mode_peak, open_loop_from_closed, tone_responses
 __all__ = [
     "DEFAULT_MU_FRACTION", "DEFAULT_BPF_R", "CLIP_COUNT", "CLIP_RATIO", "MIN_LEVELS", "TONE_SNR",
     "Estimate", "Record",
-    "write_record", "read_record", "check_record", "controller_response", "analyse",
+    "write_record", "read_record", "check_record", "controller_response", "band_filter",
+    "analyse",
     "estimate_from_pes", "plant_from_response", "estimate_from_response"
 ]
 
@@ -215,6 +216,14 @@ def read_record(path, *, Ts=None):
     return Record(pes, float(Ts), int(round(index[0])))
 
 
+def _tones(tones_hz, Ts):
+    """The tone frequencies, each strictly between 0 and the Nyquist frequency."""
+    tones = finite_array("tones_hz", tones_hz, ndim=1)
+    for i, f in enumerate(tones):
+        below_nyquist(f"tones_hz[{i}]", float(f), Ts)
+    return tones
+
+
 def _pile_at_extremes(raw):
     """For the largest and the smallest value: (name, value, samples there, most
     samples at either of the next two values inward), values within 1e-9 of the
@@ -240,11 +249,10 @@ def check_record(pes, tones_hz, Ts, *, settle=0):
         raise ValueError(f"pes must contain only finite values: {raw[bad[0]]} at index "
                          f"{bad[0]} ({bad.size} samples); a record that ends in inf or NaN "
                          "comes from an unstable loop or a broken log")
-    tones, Ts = finite_array("tones_hz", tones_hz, ndim=1), positive("Ts", Ts)
+    Ts = positive("Ts", Ts)
+    tones = _tones(tones_hz, Ts)
     if tones.size == 0 or np.unique(tones).size != tones.size:
         raise ValueError(f"tones_hz must be distinct tones (at least one), got {tones_hz!r:.60}")
-    for i, f in enumerate(tones):
-        below_nyquist(f"tones_hz[{i}]", float(f), Ts)
     settle = count("settle", settle, 0, high=max(raw.size - 1, 0))
     levels = np.unique(raw).size
     if levels < MIN_LEVELS:
@@ -286,13 +294,20 @@ def controller_response(controller, notches, tones_hz):
     """C N at the tones from the drive's controller (a discrete python-control system)
     and notches ((b, a) pairs at the controller's dt)."""
     Ts = system("controller", controller)
-    tones = finite_array("tones_hz", tones_hz, ndim=1)
-    for i, f in enumerate(tones):
-        below_nyquist(f"tones_hz[{i}]", float(f), Ts)
+    tones = _tones(tones_hz, Ts)
     CN = lti.response_hz(controller, tones)
     for b, a in notch_list("notches", notches):
         CN = CN * lti.filter_response(b, a, tones, Ts=Ts)
     return CN
+
+
+def band_filter(tones_hz, Ts):
+    """The band-pass filter (12) centred on the middle of the tone band, pole radius
+    :data:`DEFAULT_BPF_R`: the default of :func:`estimate_from_pes` and of the recipe."""
+    tones = _tones(tones_hz, Ts)
+    if tones.size == 0:
+        raise ValueError("tones_hz must hold at least one tone")
+    return estimator.bandpass(0.5 * (tones.min() + tones.max()), DEFAULT_BPF_R, Ts)
 
 
 def analyse(pes, tones_hz, bpf, *, Ts, CN, amplitude=1.0, settle=0, start=0, mu=None,
@@ -353,7 +368,7 @@ def estimate_from_pes(pes, tones_hz, *, Ts, controller, notches=(), amplitude, b
     tones = finite_array("tones_hz", tones_hz, ndim=1)
     pes = check_record(pes, tones, Ts, settle=settle)       # the tones are checked there
     if bpf is None:
-        bpf = estimator.bandpass(0.5 * (tones.min() + tones.max()), DEFAULT_BPF_R, Ts)
+        bpf = band_filter(tones, Ts)
     return analyse(pes, tones, bpf, Ts=Ts, CN=controller_response(controller, notches, tones),
                    amplitude=positive("amplitude", amplitude), settle=settle,
                    start=count("start", start, 0, high=MAX_SIZE), mu=mu, rigid=rigid)

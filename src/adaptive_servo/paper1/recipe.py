@@ -19,8 +19,8 @@ from ..base import paper
 from ..base.checks import count, finite_array, in_range, notch_list, positive
 from ..core.loop import Loop
 from ..core.margins import Margins
-from . import estimator, experiment, notch
-from .measured import DEFAULT_BPF_R, controller_response, estimate_from_pes
+from . import experiment, notch
+from .measured import band_filter, controller_response, estimate_from_pes
 
 __all__ = ["NotchDesign", "design_notches"]
 
@@ -55,10 +55,6 @@ def _tone_sets(tone_sets):
     return tuple(finite_array(f"tone_sets[{i}]", t, ndim=1) for i, t in enumerate(tone_sets))
 
 
-def _bpf(tones, Ts):
-    return estimator.bandpass(0.5 * (tones.min() + tones.max()), DEFAULT_BPF_R, Ts)
-
-
 def _peak_db(L):
     return float(20 * np.log10(np.max(np.abs(L))))
 
@@ -80,11 +76,11 @@ def design_notches(source, tone_sets, *, controller=None, notches=(), Ts=None, a
     depth_db = in_range("depth_db", depth_db, -80.0, high=0.0, high_open=True)
     xi = positive("xi", xi)
     if isinstance(source, Loop):
-        given = [k for k, v in (("controller", controller), ("Ts", Ts)) if v is not None]
-        if given or len(notches):
-            name = (given + ["notches"])[0]
+        extra = {"controller": controller, "Ts": Ts, "notches": notches if len(notches) else None}
+        name = next((k for k, v in extra.items() if v is not None), None)
+        if name is not None:
             raise ValueError(f"{name} must be left out with a Loop, which carries its own "
-                             f"controller, notches and dt; got {name}={locals()[name]!r:.60}")
+                             f"controller, notches and dt; got {name}={extra[name]!r:.60}")
         return _from_loop(source, sets, depth_db, xi, dict(
             n=count("n", n, 1000), amplitude=amplitude, noise=noise, seed=seed, settle=settle))
     if isinstance(source, np.ndarray) and source.ndim == 1 or not hasattr(source, "__len__"):
@@ -112,7 +108,7 @@ def design_notches(source, tone_sets, *, controller=None, notches=(), Ts=None, a
 def _from_loop(loop, sets, depth_db, xi, run):
     current, estimates = loop, []
     for tones in sets:
-        est = experiment.estimate(current, tones, _bpf(tones, loop.Ts), **run)
+        est = experiment.estimate(current, tones, band_filter(tones, loop.Ts), **run)
         estimates.append(est)
         current = current.with_notches(notch.design(est.corrected_hz, loop.Ts, depth_db, xi))
     designed = current.notches[len(loop.notches):]
