@@ -92,10 +92,11 @@ def _numbers(name, env):
             os.environ.pop(k) if v is None else os.environ.__setitem__(k, v)
     out = []
     for cell in nb.cells:
-        for o in cell.get("outputs", []):
+        # a kernel may split one print into several stream messages: one text per cell
+        outs = cell.get("outputs", [])
+        out.append("".join(o["text"] for o in outs if o.get("name") == "stdout"))
+        for o in outs:
             data = o.get("data", {})
-            if o.get("name") == "stdout":
-                out.append(o["text"])
             out += [data.get(k, "") for k in ("text/plain", "text/markdown", "text/html")]
     return out
 
@@ -105,4 +106,4 @@ def test_a_chapter_without_caches_prints_the_same_numbers():
     correction); with every cache disabled in its kernel it must print the same."""
     cached = _numbers("estimation_filter.ipynb", {})
     uncached = _numbers("estimation_filter.ipynb", {"ADAPTIVE_SERVO_NO_CACHE": "1"})
-    assert cached and cached == uncached
+    assert any(cached) and cached == uncached

@@ -15,11 +15,12 @@ def printed_output(name, kernel_name="python3"):
                    resources={"metadata": {"path": str(BOOK)}}).execute()
     texts = []
     for cell in nb.cells:
-        for out in cell.get("outputs", []):
-            if out.get("output_type") == "stream" and out.get("name") == "stdout":
-                texts.append(out["text"])
-            elif "data" in out and "text/markdown" in out["data"]:
-                texts.append(out["data"]["text/markdown"])
+        # a kernel may split one print into several stream messages: one text per cell
+        outs = cell.get("outputs", [])
+        texts.append("".join(o["text"] for o in outs if o.get("output_type") == "stream"
+                             and o.get("name") == "stdout"))
+        texts += [o["data"]["text/markdown"] for o in outs
+                  if "text/markdown" in o.get("data", {})]
     return texts
 
 
@@ -33,4 +34,4 @@ def test_stochastic_chapter_is_deterministic():
     first = printed_output("study_drift.ipynb",
                            "adaptive-servo-warm" if warm else "python3")
     second = printed_output("study_drift.ipynb")
-    assert first and first == second
+    assert any(first) and first == second
