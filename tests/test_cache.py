@@ -96,8 +96,9 @@ def _numbers(name, env):
         outs = cell.get("outputs", [])
         out.append("".join(o["text"] for o in outs if o.get("name") == "stdout"))
         for o in outs:
-            data = o.get("data", {})
-            out += [data.get(k, "") for k in ("text/plain", "text/markdown", "text/html")]
+            if "data" in o:                       # a result or display, not a stream
+                out += [o["data"].get(k, "") for k in ("text/plain", "text/markdown",
+                                                       "text/html")]
     return out
 
 
